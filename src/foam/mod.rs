@@ -1,0 +1,1 @@
+//! OpenFOAM case writing (under construction)

@@ -1,0 +1,1 @@
+//! slopes (under construction)
