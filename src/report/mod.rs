@@ -1,1 +1,2 @@
 //! report (under construction)
+pub mod plot;
