@@ -13,8 +13,7 @@ wing:
     chord: 0.3               # m
     elastic_axis: 0.25       # x_f / c
     mass_per_length: 17.65   # kg/m, M_B
-    centre_of_mass: 0.5      # x_cg / c: mass uniform over the chord
-    mass_fractions: {outer: 0.5, overlap: 1.0, inner: 0.5}   # eq. 10
+    mass_fractions: {outer: 0.5, inner: 0.5}   # m_I, m_III / M_B; m_II from eq. 10
     box:
       breadth: 0.200         # m
       depth: 0.030           # m

@@ -7,11 +7,13 @@
 //! (force histories) and [`slopes`] (lift-curve slopes), orchestrated by [`stages`].
 
 pub mod aero;
+pub mod analysis;
 pub mod atomic;
 pub mod flutter;
 pub mod foam;
 pub mod forces;
 pub mod geometry;
+pub mod model;
 pub mod morph;
 pub mod report;
 pub mod runner;

@@ -115,11 +115,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
             let _ = (aero, force);
-            Ok::<(), anyhow::Error>(())
-                .map(|()| {
-                    let _ = (&spec, &dir);
-                })
-                .with_context(|| format!("pipeline `{}` failed", spec.name))
+            run_analytical(&spec, &dir).with_context(|| format!("pipeline `{}` failed", spec.name))
         }
         Command::Status { file, work } => {
             let spec = Spec::load(&file)?;
@@ -138,6 +134,55 @@ fn dispatch(cli: Cli) -> Result<()> {
                 println!("nothing to clean: {} does not exist", dir.display());
             }
             Ok(())
+        }
+    }
+}
+
+/// The analytical pipeline: p-k at every morph state, results and a summary table.
+fn run_analytical(spec: &Spec, dir: &Path) -> Result<()> {
+    let t0 = std::time::Instant::now();
+    let results = pipeline::analysis::sweep(spec)?;
+    let solve = t0.elapsed();
+    let results_dir = dir.join("results");
+    let written = pipeline::analysis::write(&results_dir, spec, &results)?;
+    print_summary(&results);
+    println!(
+        "solved {} state(s) x {} variant(s) x {} speeds in {:.3} s; results in {}",
+        spec.extensions().len(),
+        spec.aero.len(),
+        spec.speeds().len(),
+        solve.as_secs_f64(),
+        written.summary_csv.parent().unwrap_or(dir).display()
+    );
+    Ok(())
+}
+
+/// A compact flutter summary: every state when there are few, else every tenth.
+fn print_summary(results: &[pipeline::analysis::VariantResult]) {
+    let rows = pipeline::analysis::summary_rows(results);
+    let opt = |v: Option<f64>, prec: usize| v.map_or("-".to_string(), |x| format!("{x:.prec$}"));
+    println!(
+        "{:<18} {:>6} {:>9} {:>11} {:>9} {:>11} {:>9} {:>5}",
+        "variant", "p", "span m", "V_F m/s", "f_F Hz", "V_div m/s", "dV_F %", "mode"
+    );
+    for v in results {
+        let n = v.states.len();
+        let stride = if n > 12 { n.div_ceil(10) } else { 1 };
+        for (i, r) in rows.iter().filter(|r| r.variant == v.variant).enumerate() {
+            if i % stride != 0 && i + 1 != n {
+                continue;
+            }
+            println!(
+                "{:<18} {:>6.3} {:>9.3} {:>11} {:>9} {:>11} {:>9} {:>5}",
+                r.variant,
+                r.p,
+                r.span_m,
+                opt(r.flutter_speed_m_s, 3),
+                opt(r.flutter_frequency_hz, 3),
+                opt(r.divergence_speed_m_s, 3),
+                opt(r.change_from_baseline_pct, 2),
+                r.critical_mode.map_or("-".to_string(), |m| m.to_string())
+            );
         }
     }
 }

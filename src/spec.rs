@@ -129,10 +129,14 @@ pub struct TelescopicWingSpec {
     pub elastic_axis: f64,
     /// Baseline mass per unit span M_B, kg/m.
     pub mass_per_length: f64,
-    /// Centre of mass x_cg/c; default 0.5 (mass uniform over the chord).
+    /// Centre of mass x_cg/c (with `radius_of_gyration`); default: mass uniform over the chord.
     #[serde(default)]
     pub centre_of_mass: Option<f64>,
-    /// Mass per length of sections I, II, III as fractions of M_B (eq. 10).
+    /// Radius of gyration about the elastic axis, m (with `centre_of_mass`).
+    #[serde(default)]
+    pub radius_of_gyration: Option<f64>,
+    /// Mass per length of sections I and III as fractions of M_B; section II follows from
+    /// mass conservation (eq. 10).
     #[serde(default)]
     pub mass_fractions: Option<MassFractionsSpec>,
     /// Box-beam geometry and material (Table 1).
@@ -146,15 +150,13 @@ pub struct TelescopicWingSpec {
     pub gj: Option<f64>,
 }
 
-/// Mass per length of the three telescopic sections relative to M_B.
+/// Mass per length of the outer-only and inner-only telescopic sections relative to M_B.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MassFractionsSpec {
-    /// Section I, outer beam only (paper: 0.5).
+    /// Section I, outer beam only: m_I/M_B (paper: 0.5).
     pub outer: f64,
-    /// Section II, overlap (paper: 1.0).
-    pub overlap: f64,
-    /// Section III, inner beam only (paper: 0.5).
+    /// Section III, inner beam only: m_III/M_B (paper: 0.5).
     pub inner: f64,
 }
 
@@ -889,18 +891,43 @@ impl TelescopicWingSpec {
             "a fraction of the chord",
         )?;
         positive(&format!("{f}.mass_per_length"), self.mass_per_length)?;
-        if let Some(cg) = self.centre_of_mass {
-            inside(
-                &format!("{f}.centre_of_mass"),
-                cg,
-                0.0,
-                1.0,
-                "a fraction of the chord",
-            )?;
+        match (self.centre_of_mass, self.radius_of_gyration) {
+            (Some(cg), Some(r)) => {
+                inside(
+                    &format!("{f}.centre_of_mass"),
+                    cg,
+                    0.0,
+                    1.0,
+                    "a fraction of the chord",
+                )?;
+                positive(&format!("{f}.radius_of_gyration"), r)?;
+                let d = (cg - self.elastic_axis) * self.chord;
+                if r < d.abs() {
+                    return Err(invalid(
+                        format!("{f}.radius_of_gyration"),
+                        format!(
+                            "expected at least |x_cg − x_f| = {:.4} m (parallel-axis term)",
+                            d.abs()
+                        ),
+                    ));
+                }
+            }
+            (None, None) => {}
+            (Some(_), None) => {
+                return Err(invalid(
+                    f,
+                    "missing field `radius_of_gyration` (needed with `centre_of_mass`)",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(invalid(
+                    f,
+                    "missing field `centre_of_mass` (needed with `radius_of_gyration`)",
+                ));
+            }
         }
         if let Some(m) = &self.mass_fractions {
             positive(&format!("{f}.mass_fractions.outer"), m.outer)?;
-            positive(&format!("{f}.mass_fractions.overlap"), m.overlap)?;
             positive(&format!("{f}.mass_fractions.inner"), m.inner)?;
         }
         let b = &self.box_beam;

@@ -1,0 +1,216 @@
+//! Resolve a validated [`Spec`] into the physics inputs: the beam of each morph state, the
+//! assumed modes, the aerodynamic settings of each variant, the flight condition.
+//!
+//! This is the only place that knows both the YAML schema and the physics types, so the
+//! physics modules stay free of YAML and the spec stays free of physics.
+
+use crate::aero::{AeroModel, AeroSettings, LiftSlope, TheodorsenFunction};
+use crate::flutter::{Flight, SolverSettings};
+use crate::spec::{self, AeroSpec, LiftSlopeSpec, Spec, WingSpec};
+use crate::structure::{
+    self, BoxSection, ChordwiseMass, Damping, ModalModel, ModeFamily, ModeSet, StructureError,
+    TelescopicStiffness, TelescopicWing, TypicalSection, UniformWing,
+};
+
+/// Thin-airfoil lift-curve slope 2π, per radian.
+pub const THIN_AIRFOIL_SLOPE: f64 = 2.0 * std::f64::consts::PI;
+
+/// The assumed modes of the spec.
+pub fn modes(spec: &Spec) -> ModeSet {
+    ModeSet {
+        family: match spec.modes.shapes {
+            spec::ModeShapes::Polynomial => ModeFamily::Polynomial,
+            spec::ModeShapes::Beam => ModeFamily::BeamEigen,
+        },
+        bending: spec.modes.bending,
+        torsion: spec.modes.torsion,
+    }
+}
+
+/// The structural damping of the spec.
+pub fn damping(spec: &Spec) -> Damping {
+    match &spec.damping {
+        Some(d) if d.ratio > 0.0 => Damping::ModalRatio {
+            ratios: vec![d.ratio],
+        },
+        _ => Damping::None,
+    }
+}
+
+/// The telescopic wing of the spec, if it is one.
+pub fn telescopic(w: &spec::TelescopicWingSpec) -> Result<TelescopicWing, StructureError> {
+    let b = &w.box_beam;
+    let box_section = BoxSection {
+        breadth: b.breadth,
+        depth: b.depth,
+        thickness: b.thickness,
+    };
+    let stiffness = match (w.ei, w.gj, b.youngs_modulus, b.shear_modulus) {
+        (Some(ei), Some(gj), _, _) => TelescopicStiffness::Direct { ei, gj },
+        (None, None, Some(e), Some(g)) => TelescopicStiffness::Material {
+            youngs_modulus: e,
+            shear_modulus: g,
+        },
+        // One given, the other from the material (validation guarantees the modulus).
+        (ei, gj, e, g) => {
+            let from_box = TelescopicWing {
+                stiffness: TelescopicStiffness::Material {
+                    youngs_modulus: e.unwrap_or(1.0),
+                    shear_modulus: g.unwrap_or(1.0),
+                },
+                ..base_telescopic(w, box_section)
+            }
+            .combined_stiffness()?;
+            TelescopicStiffness::Direct {
+                ei: ei.unwrap_or(from_box.0),
+                gj: gj.unwrap_or(from_box.1),
+            }
+        }
+    };
+    Ok(TelescopicWing {
+        stiffness,
+        ..base_telescopic(w, box_section)
+    })
+}
+
+fn base_telescopic(w: &spec::TelescopicWingSpec, box_section: BoxSection) -> TelescopicWing {
+    let chordwise = match (w.centre_of_mass, w.radius_of_gyration) {
+        (Some(cg), Some(r)) => ChordwiseMass::Explicit {
+            x_cg: cg * w.chord,
+            radius_of_gyration: r,
+        },
+        _ => ChordwiseMass::UniformChord,
+    };
+    let (outer, inner) = w
+        .mass_fractions
+        .as_ref()
+        .map_or((0.5, 0.5), |m| (m.outer, m.inner));
+    TelescopicWing {
+        semi_span: w.semi_span,
+        chord: w.chord,
+        x_f: w.elastic_axis * w.chord,
+        box_section,
+        stiffness: TelescopicStiffness::Direct { ei: 0.0, gj: 0.0 },
+        mass_baseline: w.mass_per_length,
+        mass_fraction_outer: outer,
+        mass_fraction_inner: inner,
+        chordwise,
+    }
+}
+
+/// The modal model of the spec's wing at span extension `p` (p = 0 for a fixed wing).
+pub fn modal_model(spec: &Spec, p: f64) -> Result<ModalModel, StructureError> {
+    let modes = modes(spec);
+    let damping = damping(spec);
+    match &spec.wing {
+        WingSpec::Uniform(w) => {
+            let wing = match w.mass_per_area {
+                Some(m) => UniformWing::from_mass_per_area(
+                    w.semi_span,
+                    w.chord,
+                    w.elastic_axis * w.chord,
+                    m,
+                    w.ei,
+                    w.gj,
+                ),
+                None => UniformWing {
+                    semi_span: w.semi_span,
+                    chord: w.chord,
+                    x_f: w.elastic_axis * w.chord,
+                    mass_per_length: w.mass_per_length.unwrap_or(0.0),
+                    x_cg: w.centre_of_mass.unwrap_or(0.0) * w.chord,
+                    pitch_inertia: w.pitch_inertia.unwrap_or(0.0),
+                    ei: w.ei,
+                    gj: w.gj,
+                },
+            };
+            structure::assemble(&structure::uniform(&wing)?, &modes, &damping)
+        }
+        WingSpec::Telescopic(w) => structure::assemble(
+            &structure::telescopic(&telescopic(w)?, p)?,
+            &modes,
+            &damping,
+        ),
+        WingSpec::TypicalSection(t) => TypicalSection {
+            a: t.a,
+            x_theta: t.x_theta,
+            mu: t.mu,
+            r2: t.r2,
+            sigma: t.sigma,
+            semichord: t.semi_chord.unwrap_or(1.0),
+            omega_theta: t.omega_theta.unwrap_or(1.0),
+            density: spec.flight.density,
+        }
+        .to_modal(&damping),
+    }
+}
+
+/// Semi-span of the spec's wing at extension `p`, m.
+pub fn semi_span(spec: &Spec, p: f64) -> f64 {
+    match &spec.wing {
+        WingSpec::Uniform(w) => w.semi_span,
+        WingSpec::Telescopic(w) => (1.0 + p) * w.semi_span,
+        WingSpec::TypicalSection(_) => 1.0,
+    }
+}
+
+/// The lift-curve slope of a variant.
+pub fn lift_slope(a: &AeroSpec) -> LiftSlope {
+    match &a.lift_slope {
+        None => LiftSlope::Constant {
+            value: THIN_AIRFOIL_SLOPE,
+        },
+        Some(LiftSlopeSpec::Constant(v)) => LiftSlope::Constant { value: *v },
+        Some(LiftSlopeSpec::LiftingLine { section }) => LiftSlope::LiftingLine {
+            a0: section.unwrap_or(THIN_AIRFOIL_SLOPE),
+        },
+        Some(LiftSlopeSpec::Helmbold { section }) => LiftSlope::Helmbold {
+            a0: section.unwrap_or(THIN_AIRFOIL_SLOPE),
+        },
+        Some(LiftSlopeSpec::Table { points }) => LiftSlope::SpanTable {
+            points: points.iter().map(|p| (p[0], p[1])).collect(),
+        },
+    }
+}
+
+/// The aerodynamic model of a variant.
+pub fn aero_model(a: &AeroSpec) -> AeroModel {
+    match a.model {
+        spec::AeroModel::QuasiSteady => AeroModel::QuasiSteady {
+            m_theta_dot: a.m_thetadot.unwrap_or(-1.2),
+        },
+        spec::AeroModel::Theodorsen => AeroModel::Theodorsen {
+            function: match a.theodorsen_function {
+                spec::TheodorsenFunction::Exact => TheodorsenFunction::Exact,
+                spec::TheodorsenFunction::Jones => TheodorsenFunction::Jones,
+            },
+        },
+    }
+}
+
+/// The aerodynamic settings of a variant (with an optional time for time tables).
+pub fn aero_settings(a: &AeroSpec) -> AeroSettings {
+    AeroSettings {
+        model: aero_model(a),
+        lift_slope: lift_slope(a),
+        time: None,
+    }
+}
+
+/// The flight condition.
+pub fn flight(spec: &Spec) -> Flight {
+    Flight {
+        density: spec.flight.density,
+        speeds: spec.speeds(),
+    }
+}
+
+/// The solver settings (defaults where the spec is silent).
+pub fn solver_settings(spec: &Spec) -> SolverSettings {
+    let d = SolverSettings::default();
+    SolverSettings {
+        k_tolerance: spec.flutter.k_tolerance.unwrap_or(d.k_tolerance),
+        max_iterations: spec.flutter.max_iterations.unwrap_or(d.max_iterations),
+        ..d
+    }
+}
