@@ -169,6 +169,11 @@ fn span_sweep_renders_with_text() {
     let plot = SpanSweepPlot {
         title: "Flutter speed against span extension".into(),
         series: vec![qs, th],
+        // The paper's section-4 statements: 27 m/s baseline, "almost 30 %" less at 40 %.
+        references: vec![Series::from_xy(
+            "Murugan et al. 2014",
+            [(0.0, 27.0), (40.0, 0.7 * 27.0)],
+        )],
     };
     let r = render(&plot).unwrap();
     check(
@@ -204,9 +209,24 @@ fn lift_plot_renders_with_text() {
         title: "Lift during and after the span extension".into(),
         during_morph: vec![morph],
         after_morph: vec![settle],
+        // The paper's section 5: 69 N -> 76 N at the end of the morph.
+        reference_during_morph: vec![Series::from_xy(
+            "Murugan et al. 2014",
+            [(1.5, 69.0), (2.0, 76.0)],
+        )],
+        reference_after_morph: vec![Series::from_xy("Murugan et al. 2014", [(0.8, 76.0)])],
     };
     let r = render(&plot).unwrap();
-    check(&r, "lift", &["semi-span (m)", "time (s)", "lift (N)"]);
+    check(
+        &r,
+        "lift",
+        &[
+            "semi-span (m)",
+            "time (s)",
+            "lift (N)",
+            "Murugan et al. 2014",
+        ],
+    );
 }
 
 #[test]
@@ -234,6 +254,11 @@ fn flutter_time_plot_renders_with_text() {
         title: "Flutter speed during and after the morph".into(),
         series: vec![cfd, thin],
         morph_end_s: 0.8,
+        // The paper's section 5: CFD 36 -> 25 -> 22 m/s, thin airfoil 42 -> 31 m/s.
+        references: vec![
+            Series::from_xy("paper, CFD", [(0.0, 36.0), (0.8, 25.0), (3.8, 22.0)]),
+            Series::from_xy("paper, thin airfoil", [(0.0, 42.0), (0.8, 31.0)]),
+        ],
     };
     let r = render(&plot).unwrap();
     check(
@@ -257,6 +282,7 @@ fn empty_inputs_are_typed_errors() {
             points: vec![(0.0, None), (1.0, Some(f64::NAN))],
         }],
         morph_end_s: 0.8,
+        references: vec![],
     };
     let err = render(&plot).unwrap_err();
     assert!(matches!(err, PlotError::NoData { .. }), "{err}");

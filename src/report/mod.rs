@@ -1,2 +1,3 @@
 //! report (under construction)
+pub mod html;
 pub mod plot;

@@ -161,6 +161,9 @@ pub struct SpanSweepPlot {
     /// Each series: x = span extension p (%), y = flutter speed (m/s) or `None` where no flutter
     /// was found. The baseline of the % change is the series' point at the smallest p.
     pub series: Vec<Series>,
+    /// Reference values drawn as markers (e.g. the paper's 27 m/s baseline and −30 % at 40 %),
+    /// same axes as `series`; their % change uses their own smallest-p point.
+    pub references: Vec<Series>,
 }
 
 /// Fig 6: lift during the morph (against span) and after it (against time).
@@ -172,6 +175,10 @@ pub struct LiftPlot {
     pub during_morph: Vec<Series>,
     /// x = time (s), y = lift (N), after the morph (span held).
     pub after_morph: Vec<Series>,
+    /// Reference values for panel (a), drawn as markers (e.g. the paper's 69 N and 76 N).
+    pub reference_during_morph: Vec<Series>,
+    /// Reference values for panel (b), drawn as markers.
+    pub reference_after_morph: Vec<Series>,
 }
 
 /// Fig 7: flutter speed against time with CFD and thin-airfoil lift-curve slopes.
@@ -183,6 +190,8 @@ pub struct FlutterTimePlot {
     pub series: Vec<Series>,
     /// Time (s) at which the morph ends and the settling starts.
     pub morph_end_s: f64,
+    /// Reference values drawn as markers (e.g. the paper's 36 → 25 → 22 m/s), same axes.
+    pub references: Vec<Series>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -267,6 +276,13 @@ pub fn render<F: Figure>(fig: &F) -> Result<Rendered, PlotError> {
         source,
     })?;
     Ok(Rendered { svg, png, size })
+}
+
+/// Render a figure and write `<dir>/<stem>.svg` and `.png` (atomically); returns the figure.
+pub fn render_to(fig: &impl Figure, dir: &Path, stem: &str) -> Result<Rendered, PlotError> {
+    let r = render(fig)?;
+    r.write(dir, stem)?;
+    Ok(r)
 }
 
 /// Encode an 8-bit RGB buffer as PNG.
@@ -432,8 +448,15 @@ fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-fn font(size: u32) -> TextStyle<'static> {
-    (FAMILY, size).into_font().color(&BLACK)
+/// plotters' nominal text size is 1.24 × the em size (its SVG backend writes
+/// `font-size = size / 1.24`); [`layout_line`] follows the same convention.
+const NOMINAL_PER_EM: f64 = 1.24;
+
+/// Text style whose em is `em_px` pixels in both the SVG and the PNG.
+fn font(em_px: u32) -> TextStyle<'static> {
+    (FAMILY, f64::from(em_px) * NOMINAL_PER_EM)
+        .into_font()
+        .color(&BLACK)
 }
 
 /// What a legend entry shows.
@@ -443,6 +466,7 @@ enum Key {
     Dashed(RGBColor),
     Cross(RGBColor),
     Ring(RGBColor),
+    Triangle(RGBColor),
 }
 
 const LEGEND_SAMPLE: i32 = 28;
@@ -521,6 +545,13 @@ fn draw_legend<DB: DrawingBackend>(
                 }
                 Key::Ring(c) => {
                     area.draw(&Circle::new((x + sample / 2, y), 7, c.stroke_width(2)))?;
+                }
+                Key::Triangle(c) => {
+                    area.draw(&TriangleMarker::new(
+                        (x + sample / 2, y),
+                        7,
+                        c.stroke_width(2),
+                    ))?;
                 }
             }
             area.draw(&Text::new(
@@ -635,6 +666,40 @@ fn series_keys(series: &[Series]) -> Vec<(String, Key)> {
         .enumerate()
         .map(|(i, s)| (s.label.clone(), Key::Line(colour(i))))
         .collect()
+}
+
+/// Reference-value colours (black, grey, ochre), distinct from the series palette's use order.
+const REFERENCE: [RGBColor; 3] = [
+    RGBColor(0, 0, 0),
+    RGBColor(120, 120, 120),
+    RGBColor(160, 110, 0),
+];
+
+fn reference_colour(i: usize) -> RGBColor {
+    REFERENCE[i % REFERENCE.len()]
+}
+
+fn reference_keys(refs: &[Series]) -> Vec<(String, Key)> {
+    refs.iter()
+        .enumerate()
+        .map(|(i, s)| (s.label.clone(), Key::Triangle(reference_colour(i))))
+        .collect()
+}
+
+/// Reference values (e.g. a paper's numbers) as triangles, no line.
+fn draw_reference_markers<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Xy>,
+    refs: &[Series],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for (i, s) in refs.iter().enumerate() {
+        let c = reference_colour(i);
+        let pts: Vec<(f64, f64)> = finite_runs(&s.points).into_iter().flatten().collect();
+        chart.draw_series(
+            pts.into_iter()
+                .map(|p| TriangleMarker::new(p, 8, c.stroke_width(2))),
+        )?;
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -839,10 +904,28 @@ impl Figure for SpanSweepPlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let e = |e| draw_error(Self::NAME, e);
         let change: Vec<Series> = self.series.iter().map(percent_change).collect();
-        let body = frame(root, &self.title, &series_keys(&self.series)).map_err(e)?;
-        let xr = padded_range(finite_xs(&self.series), 0.02, None).unwrap_or(0.0..1.0);
-        let yr_c = padded_range(finite_ys(&change), 0.06, Some(0.0)).unwrap_or(-1.0..1.0);
-        let yr_v = padded_range(finite_ys(&self.series), 0.06, Some(0.0)).unwrap_or(0.0..1.0);
+        let ref_change: Vec<Series> = self.references.iter().map(percent_change).collect();
+        let mut keys = series_keys(&self.series);
+        keys.extend(reference_keys(&self.references));
+        let body = frame(root, &self.title, &keys).map_err(e)?;
+        let xr = padded_range(
+            finite_xs(&self.series).chain(finite_xs(&self.references)),
+            0.02,
+            None,
+        )
+        .unwrap_or(0.0..1.0);
+        let yr_c = padded_range(
+            finite_ys(&change).chain(finite_ys(&ref_change)),
+            0.06,
+            Some(0.0),
+        )
+        .unwrap_or(-1.0..1.0);
+        let yr_v = padded_range(
+            finite_ys(&self.series).chain(finite_ys(&self.references)),
+            0.06,
+            Some(0.0),
+        )
+        .unwrap_or(0.0..1.0);
         let dots = self.series.iter().all(|s| s.points.len() <= 40);
 
         let h = body.dim_in_pixel().1;
@@ -853,6 +936,7 @@ impl Figure for SpanSweepPlot {
                 "(a) change from the baseline",
                 "flutter-speed change (%)",
                 &change,
+                &ref_change,
                 yr_c,
             ),
             (
@@ -860,15 +944,17 @@ impl Figure for SpanSweepPlot {
                 "(b) flutter speed",
                 "flutter speed V_F (m/s)",
                 &self.series,
+                &self.references,
                 yr_v,
             ),
         ];
-        for (area, caption, y_desc, series, yr) in panels {
+        for (area, caption, y_desc, series, refs, yr) in panels {
             let mut chart = build(area, caption, xr.clone(), yr).map_err(e)?;
             mesh(&mut chart, "span extension p (%)", y_desc).map_err(e)?;
             for (i, s) in series.iter().enumerate() {
                 draw_series_lines(&mut chart, s, colour(i), dots).map_err(e)?;
             }
+            draw_reference_markers(&mut chart, refs).map_err(e)?;
         }
         Ok(())
     }
@@ -905,14 +991,34 @@ impl Figure for LiftPlot {
             }
         }
         let colour_of = |l: &str| colour(labels.iter().position(|x| x == l).unwrap_or(0));
-        let keys: Vec<(String, Key)> = labels
+        let mut keys: Vec<(String, Key)> = labels
             .iter()
             .map(|l| (l.clone(), Key::Line(colour_of(l))))
             .collect();
+        // References: one marker colour per label across both panels.
+        let mut ref_labels: Vec<String> = Vec::new();
+        for s in self
+            .reference_during_morph
+            .iter()
+            .chain(&self.reference_after_morph)
+        {
+            if !ref_labels.contains(&s.label) {
+                ref_labels.push(s.label.clone());
+            }
+        }
+        let ref_index = |l: &str| ref_labels.iter().position(|x| x == l).unwrap_or(0);
+        keys.extend(
+            ref_labels
+                .iter()
+                .map(|l| (l.clone(), Key::Triangle(reference_colour(ref_index(l))))),
+        );
         let body = frame(root, &self.title, &keys).map_err(e)?;
         // Same lift axis on both panels so the jump across the morph end reads directly.
         let yr = padded_range(
-            finite_ys(&self.during_morph).chain(finite_ys(&self.after_morph)),
+            finite_ys(&self.during_morph)
+                .chain(finite_ys(&self.after_morph))
+                .chain(finite_ys(&self.reference_during_morph))
+                .chain(finite_ys(&self.reference_after_morph)),
             0.08,
             None,
         )
@@ -925,16 +1031,34 @@ impl Figure for LiftPlot {
                 "(a) during the morph",
                 "semi-span (m)",
                 &self.during_morph,
+                &self.reference_during_morph,
             ),
-            (&right, "(b) after the morph", "time (s)", &self.after_morph),
+            (
+                &right,
+                "(b) after the morph",
+                "time (s)",
+                &self.after_morph,
+                &self.reference_after_morph,
+            ),
         ];
-        for (area, caption, x_desc, series) in panels {
-            let xr = padded_range(finite_xs(series), 0.02, None).unwrap_or(0.0..1.0);
+        for (area, caption, x_desc, series, refs) in panels {
+            let xr = padded_range(finite_xs(series).chain(finite_xs(refs)), 0.02, None)
+                .unwrap_or(0.0..1.0);
             let mut chart = build(area, caption, xr, yr.clone()).map_err(e)?;
             mesh(&mut chart, x_desc, "lift (N)").map_err(e)?;
             let dots = series.iter().all(|s| s.points.len() <= 40);
             for s in series.iter() {
                 draw_series_lines(&mut chart, s, colour_of(&s.label), dots).map_err(e)?;
+            }
+            for s in refs.iter() {
+                let c = reference_colour(ref_index(&s.label));
+                let pts: Vec<(f64, f64)> = finite_runs(&s.points).into_iter().flatten().collect();
+                chart
+                    .draw_series(
+                        pts.into_iter()
+                            .map(|p| TriangleMarker::new(p, 8, c.stroke_width(2))),
+                    )
+                    .map_err(e)?;
             }
         }
         Ok(())
@@ -972,15 +1096,23 @@ impl Figure for FlutterTimePlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let e = |e| draw_error(Self::NAME, e);
         let mut keys = series_keys(&self.series);
+        keys.extend(reference_keys(&self.references));
         keys.push(("end of morph".into(), Key::Dashed(MARK)));
         let body = frame(root, &self.title, &keys).map_err(e)?;
         let xr = padded_range(
-            finite_xs(&self.series).chain([self.morph_end_s]),
+            finite_xs(&self.series)
+                .chain(finite_xs(&self.references))
+                .chain([self.morph_end_s]),
             0.02,
             None,
         )
         .unwrap_or(0.0..1.0);
-        let yr = padded_range(finite_ys(&self.series), 0.12, None).unwrap_or(0.0..1.0);
+        let yr = padded_range(
+            finite_ys(&self.series).chain(finite_ys(&self.references)),
+            0.12,
+            None,
+        )
+        .unwrap_or(0.0..1.0);
         let mut chart = build(&body, "", xr.clone(), yr.clone()).map_err(e)?;
         // Shade the morph phase under the grid lines' colour so both stay visible.
         let band_end = self.morph_end_s.clamp(xr.start, xr.end);
@@ -1011,14 +1143,15 @@ impl Figure for FlutterTimePlot {
         for (i, s) in self.series.iter().enumerate() {
             draw_series_lines(&mut chart, s, colour(i), dots).map_err(e)?;
         }
+        draw_reference_markers(&mut chart, &self.references).map_err(e)?;
         Ok(())
     }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Text: plotters 0.3.7's ab_glyph path drops each glyph's left side bearing (letters collide:
-// "tim e"), and sizes text by line height rather than by em as SVG does. This wrapper lays out
-// and rasterises text itself with ab_glyph (font size = em, as in SVG) and delegates everything
+// "tim e"), and sizes text by line height rather than by em as its SVG does. This wrapper lays out
+// and rasterises text itself with ab_glyph (em = nominal size / 1.24, as in the SVG) and delegates everything
 // else to the wrapped backend. For SVG only the size estimate is replaced (the text stays text).
 // ---------------------------------------------------------------------------------------------
 
@@ -1040,12 +1173,14 @@ struct LineLayout {
     scale: ab_glyph::PxScale,
 }
 
-/// Lay out one line: advance widths plus pair kerning, em = `size` px.
+/// Lay out one line of plotters nominal size `size` (em = size / 1.24 px, as in its SVG):
+/// advance widths plus pair kerning.
 fn layout_line(font: &ab_glyph::FontRef<'static>, size: f64, text: &str) -> LineLayout {
     use ab_glyph::{Font, ScaleFont};
     let upem = font.units_per_em().unwrap_or(2048.0);
-    // PxScale is the ascent-to-descent height; convert so that one em is `size` px.
-    let scale = ab_glyph::PxScale::from(size as f32 * font.height_unscaled() / upem);
+    let em = (size / NOMINAL_PER_EM) as f32;
+    // PxScale is the ascent-to-descent height; convert so that one em is `em` px.
+    let scale = ab_glyph::PxScale::from(em * font.height_unscaled() / upem);
     let sf = font.as_scaled(scale);
     let mut pen = 0.0f32;
     let mut prev = None;

@@ -1,0 +1,260 @@
+//! `report.html`: one self-contained page with the summary tables and the figures inlined as
+//! SVG (no scripts, no external resources), plus links to the SVG/PNG files written next to it.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::plot::{PlotError, Rendered};
+
+/// A table: header row plus body rows of already-formatted cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table {
+    /// Shown above the table.
+    pub caption: Option<String>,
+    /// Column headers (may be empty for a headerless table).
+    pub headers: Vec<String>,
+    /// Body rows; a row shorter than the header is padded with empty cells.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// A two-column "quantity | value" table.
+    pub fn key_value<K: Into<String>, V: Into<String>>(
+        caption: impl Into<String>,
+        rows: impl IntoIterator<Item = (K, V)>,
+    ) -> Self {
+        Self {
+            caption: Some(caption.into()),
+            headers: vec!["quantity".into(), "value".into()],
+            rows: rows
+                .into_iter()
+                .map(|(k, v)| vec![k.into(), v.into()])
+                .collect(),
+        }
+    }
+}
+
+/// One figure of the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReportFigure {
+    /// Heading above the figure.
+    pub title: String,
+    /// Caption below it (plain text).
+    pub caption: String,
+    /// The SVG document to inline (not serialised: the files hold it).
+    #[serde(skip)]
+    pub svg: String,
+    /// Files next to report.html to link, e.g. `["flutter_vs_time.svg", "flutter_vs_time.png"]`.
+    pub files: Vec<String>,
+}
+
+impl ReportFigure {
+    /// A figure from a rendered plot whose files were written as `<stem>.svg` / `<stem>.png`
+    /// in the report's directory (see [`Rendered::write`]).
+    pub fn from_rendered(
+        title: impl Into<String>,
+        caption: impl Into<String>,
+        rendered: &Rendered,
+        stem: &str,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            caption: caption.into(),
+            svg: rendered.svg.clone(),
+            files: vec![format!("{stem}.svg"), format!("{stem}.png")],
+        }
+    }
+}
+
+/// The whole page.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReportPage {
+    /// Page title (also the `<title>`).
+    pub title: String,
+    /// Paragraphs under the title (conditions, provenance), plain text.
+    pub notes: Vec<String>,
+    /// Summary tables, shown before the figures.
+    pub tables: Vec<Table>,
+    /// Figures, in order.
+    pub figures: Vec<ReportFigure>,
+}
+
+/// Escape text for HTML element content and attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The `<svg …>…</svg>` part of an SVG document (drops any XML prolog), or `None` if absent.
+fn svg_element(doc: &str) -> Option<&str> {
+    let start = doc.find("<svg")?;
+    let end = doc.rfind("</svg>")? + "</svg>".len();
+    (end > start).then(|| &doc[start..end])
+}
+
+/// A cell that reads as a number (right-aligned, tabular digits).
+fn is_numeric(cell: &str) -> bool {
+    let t = cell.trim().trim_end_matches('%').trim();
+    !t.is_empty() && t.replace('\u{2212}', "-").parse::<f64>().is_ok()
+}
+
+/// Page-local id for a figure heading ("fig-1", …).
+fn figure_id(i: usize) -> String {
+    format!("fig-{}", i + 1)
+}
+
+const STYLE: &str = "\
+body{font-family:'DejaVu Sans',Verdana,Arial,sans-serif;margin:2em auto;max-width:1100px;\
+padding:0 1em;color:#1a1a1a;line-height:1.45}\
+h1{font-size:1.6em;margin-bottom:.3em}h2{font-size:1.25em;margin-top:1.8em}\
+table{border-collapse:collapse;margin:1em 0}caption{text-align:left;font-weight:bold;padding:.3em 0}\
+th,td{border:1px solid #ccc;padding:.25em .7em;text-align:left}th{background:#f2f2f2}\
+td.num{text-align:right;font-variant-numeric:tabular-nums}\
+tbody tr:nth-child(even){background:#fafafa}\
+figure{margin:1em 0 2em 0}figure svg{width:100%;height:auto;max-width:1000px;display:block}\
+figcaption{font-size:.95em;color:#333;margin-top:.4em}\
+.files{font-size:.85em;color:#555}nav li{margin:.1em 0}";
+
+/// Render the page to HTML text.
+pub fn render_html(page: &ReportPage) -> String {
+    let mut h = String::new();
+    // `write!` into a String cannot fail; the results are ignored on purpose.
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
+        escape(&page.title),
+        escape(&page.title)
+    );
+    for p in &page.notes {
+        let _ = writeln!(h, "<p>{}</p>", escape(p));
+    }
+    if page.figures.len() > 1 {
+        h.push_str("<nav><ul>\n");
+        for (i, f) in page.figures.iter().enumerate() {
+            let _ = writeln!(
+                h,
+                "<li><a href=\"#{}\">Figure {}: {}</a></li>",
+                figure_id(i),
+                i + 1,
+                escape(&f.title)
+            );
+        }
+        h.push_str("</ul></nav>\n");
+    }
+    for t in &page.tables {
+        render_table(&mut h, t);
+    }
+    for (i, f) in page.figures.iter().enumerate() {
+        let _ = writeln!(
+            h,
+            "<h2 id=\"{}\">Figure {}: {}</h2>\n<figure>",
+            figure_id(i),
+            i + 1,
+            escape(&f.title)
+        );
+        match svg_element(&f.svg) {
+            Some(svg) => {
+                h.push_str(svg);
+                h.push('\n');
+            }
+            None => h.push_str("<p><em>(figure not available inline)</em></p>\n"),
+        }
+        let _ = writeln!(h, "<figcaption>{}</figcaption>", escape(&f.caption));
+        if !f.files.is_empty() {
+            let links: Vec<String> = f
+                .files
+                .iter()
+                .map(|n| format!("<a href=\"{0}\">{0}</a>", escape(n)))
+                .collect();
+            let _ = writeln!(h, "<div class=\"files\">files: {}</div>", links.join(" · "));
+        }
+        h.push_str("</figure>\n");
+    }
+    h.push_str("</body>\n</html>\n");
+    h
+}
+
+fn render_table(h: &mut String, t: &Table) {
+    h.push_str("<table>\n");
+    if let Some(c) = &t.caption {
+        let _ = writeln!(h, "<caption>{}</caption>", escape(c));
+    }
+    let width = t
+        .rows
+        .iter()
+        .map(Vec::len)
+        .chain([t.headers.len()])
+        .max()
+        .unwrap_or(0);
+    if !t.headers.is_empty() {
+        h.push_str("<thead><tr>");
+        for i in 0..width {
+            let cell = t.headers.get(i).map(String::as_str).unwrap_or("");
+            let _ = write!(h, "<th>{}</th>", escape(cell));
+        }
+        h.push_str("</tr></thead>\n");
+    }
+    h.push_str("<tbody>\n");
+    for row in &t.rows {
+        h.push_str("<tr>");
+        for i in 0..width {
+            let cell = row.get(i).map(String::as_str).unwrap_or("");
+            let class = if is_numeric(cell) {
+                " class=\"num\""
+            } else {
+                ""
+            };
+            let _ = write!(h, "<td{class}>{}</td>", escape(cell));
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</tbody>\n</table>\n");
+}
+
+/// Render and write the page atomically to `path` (usually `<out>/report.html`).
+pub fn write_html(path: &Path, page: &ReportPage) -> Result<(), PlotError> {
+    crate::atomic::write(path, render_html(page).as_bytes()).map_err(|source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_markup() {
+        assert_eq!(escape("a<b & \"c\"'"), "a&lt;b &amp; &quot;c&quot;&#39;");
+    }
+
+    #[test]
+    fn numeric_cells() {
+        assert!(is_numeric("27.3"));
+        assert!(is_numeric(" -30 %"));
+        assert!(is_numeric("\u{2212}1.5"));
+        assert!(!is_numeric("morph"));
+        assert!(!is_numeric(""));
+    }
+
+    #[test]
+    fn svg_element_drops_prolog() {
+        let doc = "<?xml version=\"1.0\"?>\n<svg a=\"1\"><g/></svg>\n";
+        assert_eq!(svg_element(doc), Some("<svg a=\"1\"><g/></svg>"));
+        assert_eq!(svg_element("no svg here"), None);
+    }
+}
