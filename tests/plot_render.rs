@@ -80,6 +80,13 @@ fn check(r: &Rendered, stem: &str, labels: &[&str]) -> Image {
         title > 200,
         "{stem}: only {title} dark pixels in the title strip: text not drawn"
     );
+    // The bottom 26 px hold the x-axis description (or, for a "no data" panel, nothing): at
+    // least one panel's description must be there.
+    let xlab = img.dark_in(0..img.w, img.h - 26..img.h);
+    assert!(
+        xlab > 100,
+        "{stem}: only {xlab} dark pixels in the x-label strip"
+    );
     if let Ok(dir) = std::env::var("PLOT_PREVIEW_DIR") {
         r.write(std::path::Path::new(&dir), stem).unwrap();
     }
@@ -332,4 +339,38 @@ fn many_modes_wrap_the_legend_and_still_render() {
     plot.title = "Span extension p = 40 %, Theodorsen strip theory, 6 modes".into();
     let r = render(&plot).unwrap();
     check(&r, "vg_many_modes", &["mode 6 (higher bending/torsion)"]);
+}
+
+#[test]
+fn degenerate_inputs_still_render() {
+    // One point per series, a constant series, a morph end outside the data, no flutter found.
+    let plot = FlutterTimePlot {
+        title: "single evaluation time".into(),
+        series: vec![
+            Series::from_xy("CFD", [(0.4, 30.0)]),
+            Series::from_xy("thin airfoil", [(0.0, 31.0), (2.0, 31.0)]),
+        ],
+        morph_end_s: 5.0,
+        references: vec![],
+    };
+    let r = render(&plot).unwrap();
+    check(&r, "degenerate_time", &["single evaluation time"]);
+
+    let mut vg = vg_plot();
+    vg.flutter = None;
+    vg.divergence_speed = None;
+    vg.modes.truncate(1);
+    vg.modes[0].points.truncate(1);
+    let r = render(&vg).unwrap();
+    check(&r, "degenerate_vg", &["mode 1 (bending)"]);
+
+    let lift = LiftPlot {
+        title: "lift, settle only".into(),
+        during_morph: vec![],
+        after_morph: vec![Series::from_xy("CFD", [(0.8, 76.0), (1.0, 77.0)])],
+        reference_during_morph: vec![],
+        reference_after_morph: vec![],
+    };
+    let r = render(&lift).unwrap();
+    check(&r, "degenerate_lift", &["lift, settle only", "no data"]);
 }

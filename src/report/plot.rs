@@ -638,6 +638,27 @@ fn build<'a, DB: DrawingBackend>(
         .build_cartesian_2d(xr, yr)
 }
 
+/// A panel without data: its caption and a centred "no data" note instead of empty axes.
+fn draw_no_data<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        caption.to_string(),
+        ((w / 2) as i32, 22),
+        font(18).pos(Pos::new(HPos::Center, VPos::Center)),
+    ))?;
+    area.draw(&Text::new(
+        "no data",
+        ((w / 2) as i32, (h / 2) as i32),
+        font(18)
+            .color(&MARK)
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+    ))?;
+    Ok(())
+}
+
 /// Title strip + legend strip at the top; returns the remaining area.
 fn frame<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -1042,6 +1063,10 @@ impl Figure for LiftPlot {
             ),
         ];
         for (area, caption, x_desc, series, refs) in panels {
+            if !has_finite(series) && !has_finite(refs) {
+                draw_no_data(area, caption).map_err(e)?;
+                continue;
+            }
             let xr = padded_range(finite_xs(series).chain(finite_xs(refs)), 0.02, None)
                 .unwrap_or(0.0..1.0);
             let mut chart = build(area, caption, xr, yr.clone()).map_err(e)?;
@@ -1390,6 +1415,36 @@ mod tests {
         assert!((c.points[0].1.unwrap() + 30.0).abs() < 1e-9);
         assert_eq!(c.points[1].1, Some(0.0));
         assert_eq!(c.points[2].1, None);
+    }
+
+    #[test]
+    fn text_layout_uses_em_size_and_font_advances() {
+        // DejaVu Sans: 2048 units per em, advance widths m = 1995, i = 569 (its hmtx table).
+        let font = embedded_font().unwrap();
+        let em = 20.0;
+        let m = layout_line(font, em * NOMINAL_PER_EM, "m");
+        assert!(
+            (m.width - 1995.0 / 2048.0 * em as f32).abs() < 0.01,
+            "{}",
+            m.width
+        );
+        let mim = layout_line(font, em * NOMINAL_PER_EM, "mim");
+        // Pen positions are cumulative advances (no kerning pairs among m, i).
+        let want = [0.0, 1995.0, 1995.0 + 569.0].map(|u| u / 2048.0 * em as f32);
+        for ((_, pen), w) in mim.glyphs.iter().zip(want) {
+            assert!((pen - w).abs() < 0.01, "{pen} vs {w}");
+        }
+        // Ascent/descent are DejaVu's hhea 1901/-483 units.
+        assert!(
+            (m.ascent - 1901.0 / 2048.0 * em as f32).abs() < 0.05,
+            "{}",
+            m.ascent
+        );
+        assert!(
+            (m.descent + 483.0 / 2048.0 * em as f32).abs() < 0.05,
+            "{}",
+            m.descent
+        );
     }
 
     #[test]
