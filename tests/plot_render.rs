@@ -4,8 +4,8 @@
 //! Set `PLOT_PREVIEW_DIR=/some/dir` to keep the files for looking at them.
 
 use pipeline::report::plot::{
-    FlutterPoint, FlutterTimePlot, LiftPlot, ModeCurve, PlotError, Rendered, Series, SpanSweepPlot,
-    VgPlot, VgPoint, render,
+    FlutterPoint, FlutterTimePlot, FrequencyUnit, LiftPlot, ModeCurve, PlotError, Rendered, Series,
+    SpanSweepPlot, VgPlot, VgPoint, render,
 };
 
 /// Decoded 8-bit RGB image.
@@ -132,6 +132,7 @@ fn vg_plot() -> VgPlot {
             freq_hz: 8.3,
         }),
         divergence_speed: Some(38.5),
+        frequency_unit: FrequencyUnit::Hz,
     }
 }
 
@@ -144,7 +145,7 @@ fn vg_plot_renders_with_text() {
         &[
             "airspeed V (m/s)",
             "damping ζ (%)",
-            "frequency (Hz)",
+            "frequency f (Hz)",
             "mode 2 (torsion)",
             "not converged",
             "V_F = 27.0 m/s",
@@ -337,8 +338,18 @@ fn many_modes_wrap_the_legend_and_still_render() {
         });
     }
     plot.title = "Span extension p = 40 %, Theodorsen strip theory, 6 modes".into();
+    plot.frequency_unit = FrequencyUnit::RadPerS;
     let r = render(&plot).unwrap();
-    check(&r, "vg_many_modes", &["mode 6 (higher bending/torsion)"]);
+    // 8.3 Hz is ω = 2π · 8.3 = 52.15 rad/s.
+    check(
+        &r,
+        "vg_many_modes",
+        &[
+            "mode 6 (higher bending/torsion)",
+            "frequency ω (rad/s)",
+            "ω_F = 52.15 rad/s",
+        ],
+    );
 }
 
 #[test]

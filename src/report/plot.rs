@@ -12,6 +12,18 @@
 //! (`assets/fonts/`, licence alongside), registered with plotters' `ab_glyph` font table under
 //! the generic name `sans-serif`; SVG text references that same generic family. Points whose
 //! value is `None` or not finite are gaps: lines break there and nothing is drawn.
+//!
+//! ```no_run
+//! use pipeline::report::plot::{FlutterTimePlot, Series, render_to};
+//! let fig = FlutterTimePlot {
+//!     title: "Flutter speed during and after the morph".into(),
+//!     series: vec![Series::from_xy("CFD slope", [(0.0, 36.0), (0.8, 25.0), (3.8, 22.0)])],
+//!     morph_end_s: 0.8,
+//!     references: vec![],
+//! };
+//! render_to(&fig, std::path::Path::new("out"), "flutter_vs_time")?; // out/flutter_vs_time.{svg,png}
+//! # Ok::<(), pipeline::report::plot::PlotError>(())
+//! ```
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -140,7 +152,33 @@ pub struct FlutterPoint {
     pub freq_hz: f64,
 }
 
-/// Fig 4a: V-ζ and V-f of one morph state.
+/// Unit of the frequency axis of a [`VgPlot`] (the data are always in Hz).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub enum FrequencyUnit {
+    /// Hertz.
+    #[default]
+    Hz,
+    /// Radians per second (ω = 2π f), as in the paper's V-ω plot.
+    RadPerS,
+}
+
+impl FrequencyUnit {
+    /// Convert a frequency in Hz to this unit (ω = 2π f for rad/s).
+    pub fn from_hz(self, f_hz: f64) -> f64 {
+        match self {
+            FrequencyUnit::Hz => f_hz,
+            FrequencyUnit::RadPerS => std::f64::consts::TAU * f_hz,
+        }
+    }
+    fn symbol(self) -> &'static str {
+        match self {
+            FrequencyUnit::Hz => "Hz",
+            FrequencyUnit::RadPerS => "rad/s",
+        }
+    }
+}
+
+/// Fig 4a: V-ζ and V-f (or V-ω) of one morph state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VgPlot {
     /// Figure title, e.g. "Baseline wing (p = 0 %)".
@@ -151,6 +189,8 @@ pub struct VgPlot {
     pub flutter: Option<FlutterPoint>,
     /// The divergence speed (m/s), if one was found in the speed range.
     pub divergence_speed: Option<f64>,
+    /// Unit of the frequency panel.
+    pub frequency_unit: FrequencyUnit,
 }
 
 /// Fig 4b: flutter speed against span extension, one series per aerodynamic model.
@@ -754,7 +794,7 @@ impl VgPlot {
                 points: m
                     .points
                     .iter()
-                    .map(|p| (p.speed, Some(p.freq_hz)))
+                    .map(|p| (p.speed, Some(self.frequency_unit.from_hz(p.freq_hz))))
                     .collect(),
             })
             .collect()
@@ -828,7 +868,7 @@ impl Figure for VgPlot {
         .unwrap_or(0.0..1.0);
         let yr_d = padded_range(finite_ys(&damping), 0.06, Some(0.0)).unwrap_or(-1.0..1.0);
         let yr_f = padded_range(
-            finite_ys(&freq).chain(self.flutter.map(|f| f.freq_hz)),
+            finite_ys(&freq).chain(self.flutter.map(|f| self.frequency_unit.from_hz(f.freq_hz))),
             0.06,
             Some(0.0),
         )
@@ -836,16 +876,14 @@ impl Figure for VgPlot {
 
         let h = body.dim_in_pixel().1;
         let (upper, lower) = body.split_vertically(h / 2);
+        let unit = self.frequency_unit;
+        let f_desc = match unit {
+            FrequencyUnit::Hz => "frequency f (Hz)",
+            FrequencyUnit::RadPerS => "frequency ω (rad/s)",
+        };
         let panels = [
             (&upper, "(a) damping", "damping ζ (%)", &damping, yr_d, true),
-            (
-                &lower,
-                "(b) frequency",
-                "frequency (Hz)",
-                &freq,
-                yr_f,
-                false,
-            ),
+            (&lower, "(b) frequency", f_desc, &freq, yr_f, false),
         ];
         for (area, caption, y_desc, series, yr, is_damping) in panels {
             let mut chart = build(area, caption, xr.clone(), yr.clone()).map_err(e)?;
@@ -863,7 +901,11 @@ impl Figure for VgPlot {
             }
             for m in &self.modes {
                 let bad = m.points.iter().filter(|p| !p.converged).filter_map(|p| {
-                    let y = if is_damping { p.damping_pct } else { p.freq_hz };
+                    let y = if is_damping {
+                        p.damping_pct
+                    } else {
+                        unit.from_hz(p.freq_hz)
+                    };
                     (p.speed.is_finite() && y.is_finite()).then_some((p.speed, y))
                 });
                 chart
@@ -875,14 +917,20 @@ impl Figure for VgPlot {
             }
             if let Some(f) = self.flutter {
                 draw_vline(&mut chart, f.speed, &yr, MARK).map_err(e)?;
-                let at = (f.speed, if is_damping { 0.0 } else { f.freq_hz });
+                let f_u = unit.from_hz(f.freq_hz);
+                let at = (f.speed, if is_damping { 0.0 } else { f_u });
                 chart
                     .draw_series(std::iter::once(Circle::new(at, 8, BLACK.stroke_width(2))))
                     .map_err(e)?;
                 let label = if is_damping {
                     format!("V_F = {:.1} m/s", f.speed)
                 } else {
-                    format!("f_F = {:.2} Hz", f.freq_hz)
+                    let name = if unit == FrequencyUnit::Hz {
+                        "f_F"
+                    } else {
+                        "ω_F"
+                    };
+                    format!("{name} = {f_u:.2} {}", unit.symbol())
                 };
                 chart
                     .draw_series(std::iter::once(
