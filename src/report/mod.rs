@@ -1,8 +1,9 @@
-//! Results for scripts (CSV, JSON) and for people (plots, HTML; see [`plot`]).
+//! Results for scripts (CSV, JSON) and for people (plots, HTML; see [`plot`], [`html`]).
 //!
 //! Every file is written atomically. Column meanings and units are documented on the
 //! row types and in the README's output reference.
 
+pub mod html;
 pub mod plot;
 
 use std::io;
