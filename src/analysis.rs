@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::flutter::{self, FlutterError, StateInput, StateResult};
 use crate::model;
-use crate::report::{self, SummaryRow, VgRow};
+use crate::report::{self, SummaryRow, VgRow, html, plot};
 use crate::spec::Spec;
 use crate::structure::StructureError;
 
@@ -241,4 +241,142 @@ pub fn write(
     };
     report::write_json(&written.summary_json, &summary)?;
     Ok(written)
+}
+
+/// The V-g / V-f figure of one solved state.
+pub fn vg_figure(variant: &str, s: &SolvedState) -> plot::VgPlot {
+    let n_modes = s.result.natural_frequencies_rad_s.len();
+    let modes = (0..n_modes)
+        .map(|m| plot::ModeCurve {
+            label: format!("mode {m}"),
+            points: s
+                .result
+                .points
+                .iter()
+                .filter(|pt| pt.mode == m)
+                .map(|pt| plot::VgPoint {
+                    speed: pt.speed,
+                    damping_pct: 100.0 * pt.damping,
+                    freq_hz: pt.frequency_rad_s / std::f64::consts::TAU,
+                    converged: pt.converged,
+                })
+                .collect(),
+        })
+        .collect();
+    plot::VgPlot {
+        title: format!(
+            "{variant}: p = {:.0} %, semi-span {:.3} m",
+            100.0 * s.p,
+            s.span_m
+        ),
+        modes,
+        flutter: s.result.flutter.map(|f| plot::FlutterPoint {
+            speed: f.speed,
+            freq_hz: f.frequency_rad_s / std::f64::consts::TAU,
+        }),
+        divergence_speed: s.result.divergence,
+        frequency_unit: plot::FrequencyUnit::RadPerS,
+    }
+}
+
+/// Flutter speed against span extension, one series per variant (the paper's Fig 4b).
+pub fn span_sweep_figure(spec: &Spec, results: &[VariantResult]) -> plot::SpanSweepPlot {
+    plot::SpanSweepPlot {
+        title: format!("{}: flutter speed against span extension", spec.name),
+        series: results
+            .iter()
+            .map(|v| plot::Series {
+                label: v.variant.clone(),
+                points: v
+                    .states
+                    .iter()
+                    .map(|s| (100.0 * s.p, s.result.flutter.map(|f| f.speed)))
+                    .collect(),
+            })
+            .collect(),
+        references: Vec::new(),
+    }
+}
+
+/// Render the figures and `report.html` next to the result files.
+///
+/// V-g plots are drawn for the first and the last state of each variant (the full
+/// curves of every state are in `vg.csv`).
+pub fn write_report(
+    results_dir: &std::path::Path,
+    spec: &Spec,
+    results: &[VariantResult],
+) -> Result<std::path::PathBuf, plot::PlotError> {
+    let mut figures = Vec::new();
+    if results.iter().any(|v| v.states.len() > 1) {
+        let fig = plot::render_to(
+            &span_sweep_figure(spec, results),
+            results_dir,
+            "flutter_vs_extension",
+        )?;
+        figures.push(html::ReportFigure::from_rendered(
+            "Flutter speed against span extension",
+            "(a) change from the baseline, (b) flutter speed; one line per aerodynamic variant.",
+            &fig,
+            "flutter_vs_extension",
+        ));
+    }
+    for v in results {
+        let mut picked: Vec<&SolvedState> = v.states.iter().take(1).collect();
+        if v.states.len() > 1 {
+            picked.extend(v.states.last());
+        }
+        for s in picked {
+            let stem = format!("vg_{}_p{:03.0}", v.variant, 100.0 * s.p);
+            let fig = plot::render_to(&vg_figure(&v.variant, s), results_dir, &stem)?;
+            figures.push(html::ReportFigure::from_rendered(
+                format!("V-g and V-ω: {}, p = {:.0} %", v.variant, 100.0 * s.p),
+                "Damping ratio ζ and frequency of each tracked mode against airspeed; \
+                 × marks unconverged p-k points, the ring the flutter crossing.",
+                &fig,
+                &stem,
+            ));
+        }
+    }
+    let rows = summary_rows(results);
+    let opt = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.3}"));
+    let table = html::Table {
+        caption: Some("Flutter summary (all states: flutter_summary.csv)".into()),
+        headers: [
+            "variant",
+            "p",
+            "semi-span m",
+            "V_F m/s",
+            "f_F Hz",
+            "V_div m/s",
+            "ΔV_F %",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.variant.clone(),
+                    format!("{:.2}", r.p),
+                    format!("{:.3}", r.span_m),
+                    opt(r.flutter_speed_m_s),
+                    opt(r.flutter_frequency_hz),
+                    opt(r.divergence_speed_m_s),
+                    r.change_from_baseline_pct
+                        .map_or("–".into(), |x| format!("{x:.2}")),
+                ]
+            })
+            .collect(),
+    };
+    let page = html::ReportPage {
+        title: format!("{}: flutter report", spec.name),
+        notes: spec.description.iter().cloned().collect(),
+        tables: vec![table],
+        figures,
+    };
+    let path = results_dir.join("report.html");
+    html::write_html(&path, &page)?;
+    Ok(path)
 }

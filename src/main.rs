@@ -145,14 +145,17 @@ fn run_analytical(spec: &Spec, dir: &Path) -> Result<()> {
     let solve = t0.elapsed();
     let results_dir = dir.join("results");
     let written = pipeline::analysis::write(&results_dir, spec, &results)?;
+    let report = pipeline::analysis::write_report(&results_dir, spec, &results)?;
     print_summary(&results);
     println!(
-        "solved {} state(s) x {} variant(s) x {} speeds in {:.3} s; results in {}",
+        "solved {} state(s) x {} variant(s) x {} speeds in {:.3} s (total {:.3} s); results in {}, report {}",
         spec.extensions().len(),
         spec.aero.len(),
         spec.speeds().len(),
         solve.as_secs_f64(),
-        written.summary_csv.parent().unwrap_or(dir).display()
+        t0.elapsed().as_secs_f64(),
+        written.summary_csv.parent().unwrap_or(dir).display(),
+        report.display()
     );
     Ok(())
 }
