@@ -9,3 +9,5 @@
 
 pub mod format;
 pub mod version;
+pub mod polymesh;
+pub mod render;
