@@ -139,6 +139,17 @@ pub fn vector_list(vs: &[[f64; 3]], field: &str) -> Result<Fv, FormatError> {
     Ok(Fv(s))
 }
 
+/// `nonuniform List<vector> N(...)`, or `uniform (0 0 0)` for an empty list.
+pub fn nonuniform_vectors(vs: &[[f64; 3]], field: &str) -> Result<Fv, FormatError> {
+    if vs.is_empty() {
+        return Ok(Fv("uniform (0 0 0)".into()));
+    }
+    Ok(Fv(format!(
+        "nonuniform List<vector> {}",
+        vector_list(vs, field)?.0
+    )))
+}
+
 fn push_vector(s: &mut String, v: [f64; 3], field: &str) -> Result<(), FormatError> {
     s.push('(');
     for (i, c) in v.iter().enumerate() {
@@ -356,13 +367,6 @@ fn check_chars(
         }
     }
     Ok(())
-}
-
-/// Wrap a fixed, trusted literal of this crate (a keyword spelled in code, never user input).
-/// Checked as a word in debug builds.
-pub(crate) fn literal(s: &'static str) -> Fv {
-    debug_assert!(word(s, "literal").is_ok(), "literal {s:?} is not a word");
-    Fv(s.into())
 }
 
 #[cfg(test)]

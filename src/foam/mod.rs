@@ -7,7 +7,10 @@
 //! - [`render`]: the minijinja templates (strict undefined);
 //! - [`case`]: case layout, per-stage files, commands and file steps, resume.
 
+pub mod case;
 pub mod format;
-pub mod version;
 pub mod polymesh;
 pub mod render;
+pub mod version;
+
+pub use case::{Case, CaseError, CaseParams, FileStep, FoamCommand, Layout, MeshParams, Stage};

@@ -294,7 +294,11 @@ fn read_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
 /// Read `points` (vectorField).
 pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>, MeshError> {
     let b = read_bytes(path)?;
-    let mut lx = Lexer { path, b: &b, pos: 0 };
+    let mut lx = Lexer {
+        path,
+        b: &b,
+        pos: 0,
+    };
     let h = lx.header()?;
     let n = lx.usize()?;
     if h.binary {
@@ -331,7 +335,11 @@ pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>, MeshError> {
 /// Read `faces` (faceList or faceCompactList) into compact (offsets, labels).
 pub fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<usize>), MeshError> {
     let b = read_bytes(path)?;
-    let mut lx = Lexer { path, b: &b, pos: 0 };
+    let mut lx = Lexer {
+        path,
+        b: &b,
+        pos: 0,
+    };
     let h = lx.header()?;
     if h.class == "faceCompactList" {
         let offsets = lx.label_list(&h)?;
@@ -374,7 +382,11 @@ pub fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<usize>), MeshError> {
 /// Read `boundary` (polyBoundaryMesh).
 pub fn read_boundary(path: &Path) -> Result<Vec<Patch>, MeshError> {
     let b = read_bytes(path)?;
-    let mut lx = Lexer { path, b: &b, pos: 0 };
+    let mut lx = Lexer {
+        path,
+        b: &b,
+        pos: 0,
+    };
     lx.header()?;
     let n = lx.usize()?;
     lx.expect(b'(')?;
@@ -531,8 +543,14 @@ mod tests {
     fn ascii_mesh(dir: &Path) {
         let pts = "6\n(\n(0 0 0)\n(1 0 0)\n(1 1 0)\n(0 1 0)\n(2 0 0)\n(2 1 0)\n)\n";
         write(dir, "points", format!("{HDR}{pts}").as_bytes());
-        let fh = HDR.replace("vectorField", "faceList").replace("points;", "faces;");
-        write(dir, "faces", format!("{fh}2\n(\n4(0 1 2 3)\n4(1 4 5 2)\n)\n").as_bytes());
+        let fh = HDR
+            .replace("vectorField", "faceList")
+            .replace("points;", "faces;");
+        write(
+            dir,
+            "faces",
+            format!("{fh}2\n(\n4(0 1 2 3)\n4(1 4 5 2)\n)\n").as_bytes(),
+        );
         let bh = HDR.replace("vectorField", "polyBoundaryMesh");
         let b = "2\n(\n    a\n    {\n        type wall;\n        inGroups List<word> 1(wall);\n        nFaces 1;\n        startFace 0;\n    }\n    b { type patch; nFaces 1; startFace 1; }\n)\n";
         write(dir, "boundary", format!("{bh}{b}").as_bytes());
@@ -551,7 +569,15 @@ mod tests {
         assert!(e.contains("\"wing\"") && e.contains("a b"), "{e}");
         let v = wing_point_velocities(&m, "a", "b", 1.0, 0.5).unwrap();
         // Points 1 and 2 are shared with b (the rigid part) and get the full speed.
-        assert_eq!(v, [[0.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.5, 0.0], [0.0, 0.5, 0.0]]);
+        assert_eq!(
+            v,
+            [
+                [0.0, 0.0, 0.0],
+                [0.0, 0.5, 0.0],
+                [0.0, 0.5, 0.0],
+                [0.0, 0.5, 0.0]
+            ]
+        );
     }
 
     #[test]
@@ -559,14 +585,23 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         let bh = HDR.replace("ascii", "binary");
         let mut p = format!("{bh}6\n(").into_bytes();
-        for q in [[0.0, 0.0, 0.0], [1., 0., 0.], [1., 1., 0.], [0., 1., 0.], [2., 0., 0.], [2., 1., 0.25]] {
+        for q in [
+            [0.0, 0.0, 0.0],
+            [1., 0., 0.],
+            [1., 1., 0.],
+            [0., 1., 0.],
+            [2., 0., 0.],
+            [2., 1., 0.25],
+        ] {
             for c in q {
                 p.extend_from_slice(&f64::to_le_bytes(c));
             }
         }
         p.extend_from_slice(b")\n");
         write(d.path(), "points", &p);
-        let fh = bh.replace("vectorField", "faceCompactList").replace("points;", "faces;");
+        let fh = bh
+            .replace("vectorField", "faceCompactList")
+            .replace("points;", "faces;");
         let mut f = format!("{fh}3\n(").into_bytes();
         for o in [0i32, 4, 8] {
             f.extend_from_slice(&o.to_le_bytes());
@@ -578,7 +613,15 @@ mod tests {
         f.extend_from_slice(b")\n");
         write(d.path(), "faces", &f);
         let boundary = "2\n(\n a { type wall; nFaces 1; startFace 0; }\n b { type wall; nFaces 1; startFace 1; }\n)\n";
-        write(d.path(), "boundary", format!("{}{boundary}", bh.replace("vectorField", "polyBoundaryMesh")).as_bytes());
+        write(
+            d.path(),
+            "boundary",
+            format!(
+                "{}{boundary}",
+                bh.replace("vectorField", "polyBoundaryMesh")
+            )
+            .as_bytes(),
+        );
         let m = PolyMesh::read(d.path()).unwrap();
         assert_eq!(m.points[5], [2.0, 1.0, 0.25]);
         assert_eq!(m.patch_points("b").unwrap(), [1, 4, 5, 2]);
@@ -592,7 +635,10 @@ mod tests {
         write(d.path(), "points", pts.as_bytes());
         let e = PolyMesh::read(d.path()).unwrap_err().to_string();
         let line = HDR.lines().count() + 4;
-        assert!(e.contains(&format!("points:{line}:4: expected a number")), "{e}");
+        assert!(
+            e.contains(&format!("points:{line}:4: expected a number")),
+            "{e}"
+        );
         // Truncated binary block.
         let bh = HDR.replace("ascii", "binary");
         let mut p = format!("{bh}2\n(").into_bytes();

@@ -18,7 +18,10 @@ pub struct RenderError {
 /// Every template, by name (the name is also the default file name it renders to).
 pub const TEMPLATES: &[(&str, &str)] = &[
     ("_macros", include_str!("../../templates/_macros")),
-    ("blockMeshDict", include_str!("../../templates/blockMeshDict")),
+    (
+        "blockMeshDict",
+        include_str!("../../templates/blockMeshDict"),
+    ),
     (
         "surfaceFeatureExtractDict",
         include_str!("../../templates/surfaceFeatureExtractDict"),
