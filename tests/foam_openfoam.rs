@@ -1,0 +1,248 @@
+//! End-to-end checks with a real OpenFOAM (skipped with a clear line when none is installed):
+//! every generated dictionary parses with foamDictionary; blockMesh, surfaceFeatureExtract,
+//! snappyHexMesh and checkMesh succeed on the smoke mesh; the pointMotionU list matches
+//! OpenFOAM's own patch point order (setExprBoundaryFields) with zero at the root and V_tip at
+//! the tip; and a few steps of init, morph and settle run.
+
+use pipeline::foam::polymesh::PolyMesh;
+use pipeline::foam::version::{self, Installation};
+use pipeline::foam::{Case, CaseParams, FoamCommand, Stage};
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+fn installation() -> Option<Installation> {
+    match version::detect() {
+        Ok(i) => Some(i),
+        Err(e) => {
+            println!("skipped: OpenFOAM not found ({e})");
+            None
+        }
+    }
+}
+
+fn run(inst: &Installation, c: &FoamCommand) -> String {
+    let t = Instant::now();
+    let out = Command::new(&c.app)
+        .args(&c.args)
+        .current_dir(&c.cwd)
+        .envs(inst.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", c.app));
+    let log = String::from_utf8_lossy(&out.stdout).to_string();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "{} {:?} failed ({}):\n{}\n{err}",
+        c.app,
+        c.args,
+        out.status,
+        log.lines().rev().take(40).collect::<Vec<_>>().join("\n")
+    );
+    eprintln!("{} {:?}: {:.2} s", c.app, c.args, t.elapsed().as_secs_f64());
+    log
+}
+
+fn foam_dictionary_expands(inst: &Installation, file: &Path) {
+    let out = Command::new("foamDictionary")
+        .arg("-expand")
+        .arg(file)
+        .envs(inst.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "foamDictionary -expand {} failed:\n{}{}",
+        file.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The `wing` value list written by setExprBoundaryFields into a pointMotionU file.
+fn parse_wing_list(text: &str) -> Vec<[f64; 3]> {
+    let i = text.find("wing").expect("wing entry");
+    let rest = &text[i..];
+    let j = rest.find("List<vector>").expect("nonuniform list") + "List<vector>".len();
+    let rest = rest[j..].trim_start();
+    let n_end = rest.find(|c: char| !c.is_ascii_digit()).unwrap();
+    let n: usize = rest[..n_end].parse().unwrap();
+    let body = &rest[n_end..];
+    let nums: Vec<f64> = body
+        .split(|c: char| c == '(' || c == ')' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+        .map_while(|s| s.parse().ok())
+        .take(3 * n)
+        .collect();
+    assert_eq!(nums.len(), 3 * n);
+    nums.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+#[test]
+fn smoke_case_meshes_and_runs() {
+    let Some(inst) = installation() else { return };
+    let t0 = Instant::now();
+    let work = tempfile::tempdir().unwrap();
+    let params = CaseParams::smoke();
+    let case = Case::new(params.clone(), inst.version.names(), work.path()).unwrap();
+
+    // Mesh.
+    case.prepare(Stage::Mesh).unwrap();
+    for (path, _) in case.files(Stage::Mesh).unwrap() {
+        if path.starts_with(case.layout.steady.join("system"))
+            || path.starts_with(case.layout.steady.join("constant"))
+                && !path.to_string_lossy().contains("triSurface")
+        {
+            foam_dictionary_expands(&inst, &path);
+        }
+    }
+    let mut check = String::new();
+    for c in case.commands(Stage::Mesh) {
+        check = run(&inst, &c);
+    }
+    assert!(check.contains("Mesh OK."), "checkMesh:\n{check}");
+    let cells: usize = check
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("cells:"))
+        .and_then(|s| s.trim().parse().ok())
+        .expect("cell count in checkMesh");
+    assert!((1_000..20_000).contains(&cells), "{cells} cells");
+
+    // Init: a few SIMPLE iterations.
+    case.prepare(Stage::Init).unwrap();
+    for (path, _) in case.files(Stage::Init).unwrap() {
+        foam_dictionary_expands(&inst, &path);
+    }
+    for c in case.commands(Stage::Init) {
+        run(&inst, &c);
+    }
+
+    // Morph: mesh, fields, pointMotionU.
+    case.prepare(Stage::Morph).unwrap();
+    let u = &case.layout.unsteady;
+    for (path, _) in case.files(Stage::Morph).unwrap() {
+        if !path.ends_with("unsteady.foam") {
+            foam_dictionary_expands(&inst, &path);
+        }
+    }
+    let pmu = u.join("0/pointMotionU");
+    foam_dictionary_expands(&inst, &pmu);
+    let ours = parse_wing_list(&std::fs::read_to_string(&pmu).unwrap());
+    let mesh = PolyMesh::read(&u.join("constant/polyMesh")).unwrap();
+    let wing_pts = mesh.patch_points("wing").unwrap();
+    let tip_pts: std::collections::HashSet<usize> =
+        mesh.patch_points("tip").unwrap().into_iter().collect();
+    assert_eq!(ours.len(), wing_pts.len(), "one entry per wing patch point");
+    let vtip = params.tip_speed();
+    let mut n_root = 0;
+    for (v, &l) in ours.iter().zip(&wing_pts) {
+        let y = mesh.points[l][1];
+        assert_eq!((v[0], v[2]), (0.0, 0.0));
+        if tip_pts.contains(&l) {
+            assert_eq!(v[1], vtip, "tip-shared point {l}");
+        } else if y == 0.0 {
+            assert_eq!(v[1], 0.0, "root point {l}");
+            n_root += 1;
+        }
+        assert!((0.0..=vtip).contains(&v[1]));
+    }
+    assert!(n_root > 10, "{n_root} root points");
+    assert!(!tip_pts.is_empty());
+
+    // Independent check of the point order: OpenFOAM's own evaluation of v_y = V_tip y/S0.
+    let k = vtip / params.geometry.span;
+    let dict = format!(
+        "FoamFile {{ version 2.0; format ascii; class dictionary; object setExprBoundaryFieldsDict; }}\n\
+         morph {{ field pointMotionU; expressions ( {{ patch wing; target value; \
+         expression #{{ vector(point(0), point({k:e})*pts().y(), point(0)) #}}; }} ); }}\n"
+    );
+    let check_dir = work.path().join("exprcheck");
+    for sub in ["0", "constant/polyMesh", "system"] {
+        std::fs::create_dir_all(check_dir.join(sub)).unwrap();
+    }
+    for f in ["points", "faces", "owner", "neighbour", "boundary"] {
+        std::fs::copy(
+            u.join("constant/polyMesh").join(f),
+            check_dir.join("constant/polyMesh").join(f),
+        )
+        .unwrap();
+    }
+    for f in ["controlDict", "fvSchemes", "fvSolution"] {
+        std::fs::copy(u.join("system").join(f), check_dir.join("system").join(f)).unwrap();
+    }
+    std::fs::write(check_dir.join("system/setExprBoundaryFieldsDict"), dict).unwrap();
+    std::fs::write(
+        check_dir.join("0/pointMotionU"),
+        case.point_motion_from(&[]).unwrap(),
+    )
+    .unwrap();
+    run(
+        &inst,
+        &FoamCommand {
+            app: "setExprBoundaryFields".into(),
+            args: vec!["-time".into(), "0".into()],
+            cwd: check_dir.clone(),
+        },
+    );
+    let theirs =
+        parse_wing_list(&std::fs::read_to_string(check_dir.join("0/pointMotionU")).unwrap());
+    assert_eq!(theirs.len(), ours.len());
+    let mut worst: f64 = 0.0;
+    for ((a, b), l) in ours.iter().zip(&theirs).zip(&wing_pts) {
+        if !tip_pts.contains(l) {
+            // Same point in the same place: agreement to the print precision (1e-8 relative).
+            worst = worst.max((a[1] - b[1]).abs());
+        }
+    }
+    assert!(
+        worst < 1e-7,
+        "max difference to setExprBoundaryFields {worst}"
+    );
+
+    // A short morph and settle.
+    for c in case.commands(Stage::Morph) {
+        let log = run(&inst, &c);
+        assert!(
+            log.contains("velocityLaplacian"),
+            "motion solver not selected"
+        );
+        assert!(log.contains("PISO mode"), "not in PISO mode");
+    }
+    let (t, name) =
+        pipeline::foam::case::latest_complete_time(u, pipeline::foam::case::MORPH_FIELDS)
+            .unwrap()
+            .expect("a complete morph time");
+    assert!(
+        (t - params.morph_time).abs() < 1e-12,
+        "morph ended at {name}"
+    );
+    let moved =
+        pipeline::foam::polymesh::read_points(&u.join(&name).join("polyMesh/points")).unwrap();
+    let tip_l = *tip_pts.iter().next().unwrap();
+    let dy = moved[tip_l][1] - mesh.points[tip_l][1];
+    let expect = params.span_end - params.geometry.span;
+    assert!(
+        (dy - expect).abs() < 1e-9,
+        "tip moved {dy} m, expected {expect}"
+    );
+
+    case.prepare(Stage::Settle).unwrap();
+    assert!(!u.join(&name).join("meshPhi").exists());
+    for c in case.commands(Stage::Settle) {
+        let log = run(&inst, &c);
+        assert!(log.contains("staticFvMesh"), "settle did not hold the mesh");
+    }
+    let (t_end, _) =
+        pipeline::foam::case::latest_complete_time(u, pipeline::foam::case::SETTLE_FIELDS)
+            .unwrap()
+            .unwrap();
+    assert!((t_end - params.morph_time - params.settle_time).abs() < 1e-12);
+    let forces = std::fs::read_dir(u.join("postProcessing/forces"))
+        .unwrap()
+        .count();
+    assert_eq!(
+        forces, 2,
+        "one force directory per start time (0 and the morph end)"
+    );
+    eprintln!("total {:.1} s, {cells} cells", t0.elapsed().as_secs_f64());
+}
