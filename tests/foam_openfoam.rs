@@ -246,3 +246,38 @@ fn smoke_case_meshes_and_runs() {
     );
     eprintln!("total {:.1} s, {cells} cells", t0.elapsed().as_secs_f64());
 }
+
+/// The paper's mesh (c1 settings): `cargo test --test foam_openfoam -- --ignored --nocapture`.
+#[test]
+#[ignore = "meshes the full paper case (~10 s); run explicitly"]
+fn paper_case_meshes() {
+    let Some(inst) = installation() else { return };
+    let work = tempfile::tempdir().unwrap();
+    let case = Case::new(CaseParams::paper(), inst.version.names(), work.path()).unwrap();
+    case.prepare(Stage::Mesh).unwrap();
+    let mut check = String::new();
+    for c in case.commands(Stage::Mesh) {
+        check = run(&inst, &c);
+    }
+    assert!(check.contains("Mesh OK."), "checkMesh:\n{check}");
+    for l in check.lines().filter(|l| {
+        let t = l.trim_start();
+        t.starts_with("cells:") || t.starts_with("Mesh non-orthogonality") || t.contains("skewness")
+    }) {
+        eprintln!("{l}");
+    }
+    case.prepare(Stage::Init).unwrap();
+    // No steady iteration yet: a typed error, not a copy of the uninitialised fields.
+    let e = case.prepare(Stage::Morph).unwrap_err();
+    assert!(
+        matches!(e, pipeline::foam::CaseError::NoCompleteTime { .. }),
+        "{e}"
+    );
+    let mesh = PolyMesh::read(&case.layout.steady.join("constant/polyMesh")).unwrap();
+    eprintln!(
+        "wing points {}, tip points {}, wing faces {}",
+        mesh.patch_points("wing").unwrap().len(),
+        mesh.patch_points("tip").unwrap().len(),
+        mesh.patch("wing").unwrap().n_faces
+    );
+}

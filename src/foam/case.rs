@@ -337,7 +337,7 @@ impl Case {
         f::positive(p.delta_t, "cfd.delta_t")?;
         f::positive(p.write_interval, "cfd.write_interval")?;
         f::positive(p.mesh.cell_size, "cfd.mesh.cell_size")?;
-        if !(p.span_end > p.geometry.span) {
+        if p.span_end.partial_cmp(&p.geometry.span) != Some(std::cmp::Ordering::Greater) {
             return Err(CaseError::Invalid {
                 field: "cfd.span_end",
                 message: format!(
@@ -545,12 +545,12 @@ impl Case {
                 Ok(())
             }
             FileStep::CopyLatestSteadyFields => {
-                let (_, name) =
-                    latest_complete_time(&l.steady, STEADY_FIELDS)?.ok_or_else(|| {
-                        CaseError::NoCompleteTime {
-                            dir: l.steady.clone(),
-                            fields: STEADY_FIELDS.join(" "),
-                        }
+                // Time 0 is the uninitialised field: the init stage must have run.
+                let (_, name) = latest_complete_time(&l.steady, STEADY_FIELDS)?
+                    .filter(|(t, _)| *t > 0.0)
+                    .ok_or_else(|| CaseError::NoCompleteTime {
+                        dir: l.steady.clone(),
+                        fields: STEADY_FIELDS.join(" "),
                     })?;
                 let src_dir = l.steady.join(&name);
                 for field in STEADY_FIELDS.iter().chain(["phi"].iter()) {

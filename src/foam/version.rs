@@ -169,10 +169,10 @@ pub fn version_from_banner(banner: &str) -> Option<FoamVersion> {
         let l = line.trim().trim_start_matches('|').trim();
         if let Some(rest) = l.strip_prefix("Build") {
             let rest = rest.trim_start().trim_start_matches(':').trim();
-            if let Some(i) = rest.find("OPENFOAM=") {
-                if let Ok(v) = FoamVersion::parse(&rest[i..]) {
-                    return Some(v);
-                }
+            if let Some(i) = rest.find("OPENFOAM=")
+                && let Ok(v) = FoamVersion::parse(&rest[i..])
+            {
+                return Some(v);
             }
             if let Ok(v) = FoamVersion::parse(rest) {
                 return Some(v);
@@ -202,19 +202,19 @@ pub fn version_from_banner(banner: &str) -> Option<FoamVersion> {
 pub fn version_from_project_dir(dir: &Path) -> Option<FoamVersion> {
     if let Ok(text) = std::fs::read_to_string(dir.join("META-INFO/api-info")) {
         for l in text.lines() {
-            if let Some(v) = l.trim().strip_prefix("api=") {
-                if let Ok(v) = FoamVersion::parse(v) {
-                    return Some(v);
-                }
+            if let Some(v) = l.trim().strip_prefix("api=")
+                && let Ok(v) = FoamVersion::parse(v)
+            {
+                return Some(v);
             }
         }
     }
     if let Ok(text) = std::fs::read_to_string(dir.join("etc/bashrc")) {
         for l in text.lines() {
-            if let Some(v) = l.trim().strip_prefix("export WM_PROJECT_VERSION=") {
-                if let Ok(v) = FoamVersion::parse(v.trim_matches('"')) {
-                    return Some(v);
-                }
+            if let Some(v) = l.trim().strip_prefix("export WM_PROJECT_VERSION=")
+                && let Ok(v) = FoamVersion::parse(v.trim_matches('"'))
+            {
+                return Some(v);
             }
         }
     }
