@@ -108,6 +108,50 @@ fn smoke_case_meshes_and_runs() {
         .expect("cell count in checkMesh");
     assert!((1_000..20_000).contains(&cells), "{cells} cells");
 
+    // The same mesh converted to binary by OpenFOAM reads back identically.
+    let bin = work.path().join("binary");
+    std::fs::create_dir_all(bin.join("system")).unwrap();
+    std::fs::create_dir_all(bin.join("constant/polyMesh")).unwrap();
+    let control = std::fs::read_to_string(case.layout.steady.join("system/controlDict")).unwrap();
+    std::fs::write(
+        bin.join("system/controlDict"),
+        control.replace("writeFormat     ascii;", "writeFormat     binary;"),
+    )
+    .unwrap();
+    for f in ["points", "faces", "owner", "neighbour", "boundary"] {
+        std::fs::copy(
+            case.layout.steady.join("constant/polyMesh").join(f),
+            bin.join("constant/polyMesh").join(f),
+        )
+        .unwrap();
+    }
+    run(
+        &inst,
+        &FoamCommand {
+            app: "foamFormatConvert".into(),
+            args: vec!["-constant".into()],
+            cwd: bin.clone(),
+        },
+    );
+    let faces = std::fs::read(bin.join("constant/polyMesh/faces")).unwrap();
+    assert!(
+        String::from_utf8_lossy(&faces[..faces.len().min(1000)]).contains("faceCompactList"),
+        "foamFormatConvert did not write a binary faceCompactList"
+    );
+    let ascii_mesh = PolyMesh::read(&case.layout.steady.join("constant/polyMesh")).unwrap();
+    let binary_mesh = PolyMesh::read(&bin.join("constant/polyMesh")).unwrap();
+    assert_eq!(ascii_mesh.labels, binary_mesh.labels);
+    assert_eq!(ascii_mesh.offsets, binary_mesh.offsets);
+    assert_eq!(ascii_mesh.patches, binary_mesh.patches);
+    let worst = ascii_mesh
+        .points
+        .iter()
+        .zip(&binary_mesh.points)
+        .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+        .fold(0.0, f64::max);
+    // The ascii file has writePrecision 10 digits; binary holds the full double.
+    assert!(worst < 1e-8, "binary vs ascii points differ by {worst}");
+
     // Init: a few SIMPLE iterations.
     case.prepare(Stage::Init).unwrap();
     for (path, _) in case.files(Stage::Init).unwrap() {
