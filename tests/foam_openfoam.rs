@@ -100,12 +100,7 @@ fn smoke_case_meshes_and_runs() {
     for c in case.commands(Stage::Mesh) {
         check = run(&inst, &c);
     }
-    assert!(check.contains("Mesh OK."), "checkMesh:\n{check}");
-    let cells: usize = check
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("cells:"))
-        .and_then(|s| s.trim().parse().ok())
-        .expect("cell count in checkMesh");
+    let cells = pipeline::foam::case::check_mesh_log(&check).unwrap();
     assert!((1_000..20_000).contains(&cells), "{cells} cells");
 
     // The same mesh converted to binary by OpenFOAM reads back identically.
@@ -272,6 +267,11 @@ fn smoke_case_meshes_and_runs() {
 
     case.prepare(Stage::Settle).unwrap();
     assert!(!u.join(&name).join("meshPhi").exists());
+    for (path, _) in case.files(Stage::Settle).unwrap() {
+        if !path.ends_with("unsteady.foam") {
+            foam_dictionary_expands(&inst, &path);
+        }
+    }
     for c in case.commands(Stage::Settle) {
         let log = run(&inst, &c);
         assert!(log.contains("staticFvMesh"), "settle did not hold the mesh");

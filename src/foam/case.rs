@@ -177,6 +177,8 @@ pub enum CaseError {
         field: &'static str,
         message: String,
     },
+    #[error("{message}")]
+    MeshCheck { failed: u64, message: String },
     #[error("{dir}: no complete time directory with fields {fields}")]
     NoCompleteTime { dir: PathBuf, fields: String },
 }
@@ -570,12 +572,17 @@ impl Case {
                 crate::atomic::write_str(&dst, &text).map_err(io(&dst))
             }
             FileStep::RemoveMorphEndMeshPhi => {
-                if let Some(dir) = time_dir_at(&l.unsteady, self.params.morph_time)? {
-                    let p = dir.join("meshPhi");
-                    match std::fs::remove_file(&p) {
-                        Ok(()) => {}
-                        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                        Err(e) => return Err(io(&p)(e)),
+                // The case root and, for a parallel run, every processor directory.
+                let mut roots = vec![l.unsteady.clone()];
+                roots.extend(processor_dirs(&l.unsteady)?);
+                for root in roots {
+                    if let Some(dir) = time_dir_at(&root, self.params.morph_time)? {
+                        let p = dir.join("meshPhi");
+                        match std::fs::remove_file(&p) {
+                            Ok(()) => {}
+                            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                            Err(e) => return Err(io(&p)(e)),
+                        }
                     }
                 }
                 Ok(())
@@ -924,6 +931,55 @@ fn drop_location(bytes: &[u8]) -> Vec<u8> {
     out
 }
 
+/// `processor<N>` directories of a decomposed case, sorted by N.
+pub fn processor_dirs(case_dir: &Path) -> Result<Vec<PathBuf>, CaseError> {
+    let mut v: Vec<(u32, PathBuf)> = Vec::new();
+    let rd = match std::fs::read_dir(case_dir) {
+        Ok(rd) => rd,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(io(case_dir)(e)),
+    };
+    for e in rd {
+        let e = e.map_err(io(case_dir))?;
+        let name = e.file_name().to_string_lossy().to_string();
+        if let Some(n) = name
+            .strip_prefix("processor")
+            .and_then(|n| n.parse::<u32>().ok())
+        {
+            v.push((n, e.path()));
+        }
+    }
+    v.sort();
+    Ok(v.into_iter().map(|(_, p)| p).collect())
+}
+
+/// Parse a checkMesh log: the cell count when it ends with `Mesh OK.`, else the number of
+/// failed checks (checkMesh exits 0 even when checks fail).
+pub fn check_mesh_log(log: &str) -> Result<u64, CaseError> {
+    let cells = log
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("cells:"))
+        .and_then(|s| s.trim().parse::<u64>().ok());
+    if let Some(n) = log.lines().find_map(|l| {
+        l.trim()
+            .strip_prefix("Failed ")
+            .and_then(|r| r.strip_suffix(" mesh checks."))
+            .and_then(|r| r.parse::<u64>().ok())
+    }) {
+        return Err(CaseError::MeshCheck {
+            failed: n,
+            message: format!("checkMesh: Failed {n} mesh checks"),
+        });
+    }
+    match cells {
+        Some(c) if log.contains("Mesh OK.") => Ok(c),
+        _ => Err(CaseError::MeshCheck {
+            failed: 0,
+            message: "checkMesh log has no `Mesh OK.` and no cell count (expected a complete checkMesh log)".into(),
+        }),
+    }
+}
+
 /// Numeric time directories of a case: (time, name), ascending.
 pub fn time_dirs(case_dir: &Path) -> Result<Vec<(f64, String)>, CaseError> {
     let mut v = Vec::new();
@@ -1161,6 +1217,45 @@ mod tests {
             ["--allow-run-as-root", "-np", "2", "pimpleFoam", "-parallel"]
         );
         assert_eq!(c.commands(Stage::Settle)[0].app, "mpirun");
+    }
+
+    #[test]
+    fn settle_removes_mesh_phi_in_root_and_processors() {
+        let d = tempfile::tempdir().unwrap();
+        let names = FoamVersion::parse("v1912").unwrap().names();
+        let c = Case::new(CaseParams::paper(), names, d.path()).unwrap();
+        let u = &c.layout.unsteady;
+        let files = [
+            u.join("0.8/meshPhi"),
+            u.join("processor0/0.8/meshPhi"),
+            u.join("processor1/0.8/meshPhi"),
+        ];
+        for f in &files {
+            std::fs::create_dir_all(f.parent().unwrap()).unwrap();
+            std::fs::write(f, "x").unwrap();
+        }
+        std::fs::write(u.join("0.8/U"), "x").unwrap();
+        c.prepare(Stage::Settle).unwrap();
+        assert!(files.iter().all(|f| !f.exists()));
+        assert!(u.join("0.8/U").exists());
+        let dm = std::fs::read_to_string(u.join("constant/dynamicMeshDict")).unwrap();
+        assert!(dm.contains("dynamicFvMesh       staticFvMesh;"));
+        let cd = std::fs::read_to_string(u.join("system/controlDict")).unwrap();
+        assert!(cd.contains("endTime         3;"), "{cd}");
+        // Idempotent on resume.
+        c.prepare(Stage::Settle).unwrap();
+    }
+
+    #[test]
+    fn check_mesh_logs() {
+        let ok = "    cells:            42507\n...\nMesh OK.\n\nEnd\n";
+        assert_eq!(check_mesh_log(ok).unwrap(), 42507);
+        let bad = "    cells:            42507\n ***Zero or negative cell volume detected.\nFailed 2 mesh checks.\n\nEnd\n";
+        assert!(matches!(
+            check_mesh_log(bad),
+            Err(CaseError::MeshCheck { failed: 2, .. })
+        ));
+        assert!(check_mesh_log("    cells: 10\n").is_err());
     }
 
     #[test]
