@@ -291,22 +291,24 @@ fn smoke_case_meshes_and_runs() {
     eprintln!("total {:.1} s, {cells} cells", t0.elapsed().as_secs_f64());
 }
 
-/// The paper's mesh (c1 settings): `cargo test --test foam_openfoam -- --ignored --nocapture`.
+/// The paper's case meshed (c1 settings) and initialised:
+/// `cargo test --test foam_openfoam -- --ignored --nocapture` (about a minute).
 #[test]
-#[ignore = "meshes the full paper case (~10 s); run explicitly"]
-fn paper_case_meshes() {
+#[ignore = "meshes and initialises the full paper case (~1 min); run explicitly"]
+fn paper_case_steady_lift() {
     let Some(inst) = installation() else { return };
     let work = tempfile::tempdir().unwrap();
-    let case = Case::new(CaseParams::paper(), inst.version.names(), work.path()).unwrap();
+    let p = CaseParams::paper();
+    let case = Case::new(p.clone(), inst.version.names(), work.path()).unwrap();
     case.prepare(Stage::Mesh).unwrap();
     let mut check = String::new();
     for c in case.commands(Stage::Mesh) {
         check = run(&inst, &c);
     }
-    assert!(check.contains("Mesh OK."), "checkMesh:\n{check}");
+    let cells = pipeline::foam::case::check_mesh_log(&check).unwrap();
     for l in check.lines().filter(|l| {
         let t = l.trim_start();
-        t.starts_with("cells:") || t.starts_with("Mesh non-orthogonality") || t.contains("skewness")
+        t.starts_with("Mesh non-orthogonality") || t.contains("skewness")
     }) {
         eprintln!("{l}");
     }
@@ -319,9 +321,30 @@ fn paper_case_meshes() {
     );
     let mesh = PolyMesh::read(&case.layout.steady.join("constant/polyMesh")).unwrap();
     eprintln!(
-        "wing points {}, tip points {}, wing faces {}",
+        "cells {cells}, wing points {}, tip points {}, wing faces {}",
         mesh.patch_points("wing").unwrap().len(),
         mesh.patch_points("tip").unwrap().len(),
         mesh.patch("wing").unwrap().n_faces
     );
+    for c in case.commands(Stage::Init) {
+        run(&inst, &c);
+    }
+    let forces =
+        std::fs::read_to_string(case.layout.steady.join("postProcessing/forces/0/force.dat"))
+            .unwrap();
+    let last = forces.lines().rfind(|l| !l.starts_with('#')).unwrap();
+    let nums: Vec<f64> = last
+        .split(|c: char| c == '(' || c == ')' || c.is_whitespace())
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    let (iter, fz) = (nums[0], nums[3]);
+    // Lifting-line estimate with Helmbold's slope a = 2π·AR/(2 + √(AR² + 4)), AR = 2·S0/c = 5:
+    // a = 4.25 /rad, C_L = a·α = 0.297, L = ½ρV²·c·S0·C_L = 65.5 N. A coarse mesh with wall
+    // functions under-predicts (the notes' c1 run: 53.2 N), so accept 0.6-1.1 of the estimate.
+    let ar = 2.0 * p.geometry.span / p.geometry.chord;
+    let a = 2.0 * std::f64::consts::PI * ar / (2.0 + (ar * ar + 4.0).sqrt());
+    let cl = a * p.geometry.alpha_deg.to_radians();
+    let lift = 0.5 * p.density * p.speed * p.speed * p.geometry.chord * p.geometry.span * cl;
+    eprintln!("steady lift after {iter} iterations: Fz = {fz:.2} N (lifting line {lift:.1} N)");
+    assert!((0.6 * lift..1.1 * lift).contains(&fz), "Fz {fz} vs {lift}");
 }

@@ -66,11 +66,18 @@ pub struct CaseParams {
     /// Write interval of morph and settle, s (must divide the morph duration).
     pub write_interval: f64,
     /// MPI ranks (1 = serial).
+    #[serde(default = "one_proc")]
     pub n_procs: u32,
     /// Let the force function objects log to the solver log.
+    #[serde(default)]
     pub log_forces: bool,
     /// `writeFormat binary` for solver output (meshing is always ascii).
+    #[serde(default)]
     pub binary: bool,
+}
+
+fn one_proc() -> u32 {
+    1
 }
 
 impl MeshParams {

@@ -1,11 +1,18 @@
 //! OpenFOAM case writing: the only part of the program that knows dictionary syntax and
 //! version differences.
 //!
-//! - [`format`]: THE value formatter (every value that enters a dictionary);
-//! - [`version`]: installed version detection and the fork/version names table;
-//! - [`polymesh`]: polyMesh reader (ASCII and binary) and patch point lists;
-//! - [`render`]: the minijinja templates (strict undefined);
-//! - [`case`]: case layout, per-stage files, commands and file steps, resume.
+//! - [`format`]: THE value formatter (every value that enters a dictionary is an `Fv`);
+//! - [`version`]: installed version detection, `environment()`, the fork/version names table;
+//! - [`polymesh`]: polyMesh reader (ASCII and binary) and patch point lists (meshPoints order);
+//! - [`render`]: the minijinja templates of `templates/` (strict undefined, compiled in);
+//! - [`case`]: case layout (`<work>/case/steady` for mesh + init, `<work>/case/unsteady` for
+//!   morph + settle), per-stage files, commands and file steps, resume.
+//!
+//! Use: `let case = Case::new(params, installation.version.names(), work)?;` then for each
+//! [`Stage`] in order: `case.prepare(stage)?` (file steps), run `case.commands(stage)` with
+//! `version::environment()`, and for the mesh stage check the checkMesh log with
+//! [`case::check_mesh_log`]. Resume: `startFrom latestTime` is always set, and
+//! [`case::latest_complete_time`] tells which time a restart will start from.
 
 pub mod case;
 pub mod format;
