@@ -348,3 +348,33 @@ fn paper_case_steady_lift() {
     eprintln!("steady lift after {iter} iterations: Fz = {fz:.2} N (lifting line {lift:.1} N)");
     assert!((0.6 * lift..1.1 * lift).contains(&fz), "Fz {fz} vs {lift}");
 }
+
+/// The smoke chain with 2 MPI ranks (decomposePar, mpirun, reconstructPar; the settle continues
+/// the decomposed run): `cargo test --test foam_openfoam parallel -- --ignored --nocapture`.
+#[test]
+#[ignore = "needs 2 free cores; run explicitly"]
+fn smoke_case_parallel() {
+    let Some(inst) = installation() else { return };
+    let work = tempfile::tempdir().unwrap();
+    let mut params = CaseParams::smoke();
+    params.n_procs = 2;
+    let case = Case::new(params.clone(), inst.version.names(), work.path()).unwrap();
+    for stage in [Stage::Mesh, Stage::Init, Stage::Morph, Stage::Settle] {
+        case.prepare(stage).unwrap();
+        for c in case.commands(stage) {
+            run(&inst, &c);
+        }
+    }
+    let u = &case.layout.unsteady;
+    let end = params.morph_time + params.settle_time;
+    for dir in [u.join("processor0"), u.join("processor1"), u.clone()] {
+        let (t, _) =
+            pipeline::foam::case::latest_complete_time(&dir, pipeline::foam::case::SETTLE_FIELDS)
+                .unwrap()
+                .unwrap_or_else(|| panic!("no complete time in {}", dir.display()));
+        assert!((t - end).abs() < 1e-12, "{}: {t}", dir.display());
+    }
+    let morph_end = u.join(format!("processor0/{}", params.morph_time));
+    assert!(morph_end.join("polyMesh/points").exists());
+    assert!(!morph_end.join("meshPhi").exists());
+}

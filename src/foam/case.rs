@@ -532,6 +532,24 @@ impl Case {
         }
     }
 
+    /// Commands to continue a stage that already ran partly: a parallel run whose
+    /// `processor0` holds a complete time past the stage start keeps its decomposition
+    /// (`decomposePar -force` would throw that progress away). Serial: as [`Case::commands`].
+    pub fn resume_commands(&self, stage: Stage) -> Result<Vec<FoamCommand>, CaseError> {
+        let cmds = self.commands(stage);
+        let l = &self.layout;
+        let (dir, fields) = match stage {
+            Stage::Init => (l.steady.join("processor0"), STEADY_FIELDS),
+            Stage::Morph => (l.unsteady.join("processor0"), MORPH_FIELDS),
+            Stage::Mesh | Stage::Settle => return Ok(cmds),
+        };
+        let started = latest_complete_time(&dir, fields)?.is_some_and(|(t, _)| t > 0.0);
+        Ok(cmds
+            .into_iter()
+            .filter(|c| !(started && c.app == "decomposePar"))
+            .collect())
+    }
+
     /// Perform one file step.
     pub fn apply(&self, step: &FileStep) -> Result<(), CaseError> {
         let l = &self.layout;
@@ -1251,6 +1269,27 @@ mod tests {
         assert!(cd.contains("endTime         3;"), "{cd}");
         // Idempotent on resume.
         c.prepare(Stage::Settle).unwrap();
+    }
+
+    #[test]
+    fn parallel_resume_keeps_the_decomposition() {
+        let d = tempfile::tempdir().unwrap();
+        let mut p = CaseParams::paper();
+        p.n_procs = 2;
+        let names = FoamVersion::parse("v1912").unwrap().names();
+        let c = Case::new(p, names, d.path()).unwrap();
+        assert_eq!(
+            c.resume_commands(Stage::Morph).unwrap()[0].app,
+            "decomposePar"
+        );
+        let t = c.layout.unsteady.join("processor0/0.3");
+        std::fs::create_dir_all(t.join("polyMesh")).unwrap();
+        for f in MORPH_FIELDS {
+            std::fs::write(t.join(f), "FoamFile\n{\n}\nx 1;\n").unwrap();
+        }
+        let r = c.resume_commands(Stage::Morph).unwrap();
+        assert_eq!(r[0].app, "mpirun");
+        assert_eq!(r.len(), 2);
     }
 
     #[test]
