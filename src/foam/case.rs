@@ -14,6 +14,7 @@ use super::polymesh::{MeshError, PolyMesh, wing_point_velocities};
 use super::render::{RenderError, render};
 use super::version::Names;
 use crate::geometry::{GeometryError, WingGeometry};
+use crate::morph::MorphSchedule;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -157,9 +158,18 @@ impl CaseParams {
         p
     }
 
+    /// The morph kinematics (crate::morph, the single source of the law).
+    pub fn schedule(&self) -> MorphSchedule {
+        MorphSchedule {
+            span0: self.geometry.span,
+            span1: self.span_end,
+            duration: self.morph_time,
+        }
+    }
+
     /// Tip speed V_tip = (S1 − S0)/T, m/s.
     pub fn tip_speed(&self) -> f64 {
-        (self.span_end - self.geometry.span) / self.morph_time
+        self.schedule().tip_speed()
     }
 }
 
@@ -910,13 +920,7 @@ impl Case {
     /// 0/pointMotionU for the mesh in `poly_mesh_dir`.
     pub fn point_motion(&self, poly_mesh_dir: &Path) -> Result<String, CaseError> {
         let mesh = PolyMesh::read(poly_mesh_dir)?;
-        let v = wing_point_velocities(
-            &mesh,
-            WING,
-            TIP,
-            self.params.geometry.span,
-            self.params.tip_speed(),
-        )?;
+        let v = wing_point_velocities(&mesh, WING, TIP, &self.params.schedule())?;
         self.point_motion_from(&v)
     }
 

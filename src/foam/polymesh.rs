@@ -2,6 +2,7 @@
 //! patch: OpenFOAM's `meshPoints`, i.e. each point label in order of first appearance while
 //! walking the patch's faces (notes §2.2, checked against setExprBoundaryFields).
 
+use crate::morph::MorphSchedule;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
@@ -500,30 +501,26 @@ impl PolyMesh {
     }
 }
 
-/// Spanwise wing point velocity for a stretching wing: v = (0, V_tip·clamp(y0/S0, 0, 1), 0)
-/// (morph.rs: η = y/S(t) is kept, so v_y is constant in time).
-pub fn stretch_velocity(y0: f64, span0: f64, tip_speed: f64) -> [f64; 3] {
-    [0.0, tip_speed * (y0 / span0).clamp(0.0, 1.0), 0.0]
-}
-
-/// The pointMotionU values of the `wing` patch, in meshPoints order: the stretching law,
-/// and exactly V_tip on points shared with the rigid `tip` patch.
+/// The pointMotionU values of the `wing` patch, in meshPoints order: the stretching law
+/// v_y = V_tip·y0/S0 of [`MorphSchedule::point_velocity`] (y0 clamped to [0, S0] against
+/// snapping noise), and exactly V_tip on points shared with the rigid `tip` patch.
 pub fn wing_point_velocities(
     mesh: &PolyMesh,
     wing: &str,
     tip: &str,
-    span0: f64,
-    tip_speed: f64,
+    morph: &MorphSchedule,
 ) -> Result<Vec<[f64; 3]>, MeshError> {
     let tip_pts: HashSet<usize> = mesh.patch_points(tip)?.into_iter().collect();
+    let v_tip = morph.tip_speed();
     Ok(mesh
         .patch_points(wing)?
         .into_iter()
         .map(|l| {
             if tip_pts.contains(&l) {
-                [0.0, tip_speed, 0.0]
+                [0.0, v_tip, 0.0]
             } else {
-                stretch_velocity(mesh.points[l][1], span0, tip_speed)
+                let y0 = mesh.points[l][1].clamp(0.0, morph.span0);
+                [0.0, morph.point_velocity(y0, 0.0), 0.0]
             }
         })
         .collect())
@@ -567,7 +564,12 @@ mod tests {
         assert_eq!(m.patch("a").unwrap().kind, "wall");
         let e = m.patch("wing").unwrap_err().to_string();
         assert!(e.contains("\"wing\"") && e.contains("a b"), "{e}");
-        let v = wing_point_velocities(&m, "a", "b", 1.0, 0.5).unwrap();
+        let morph = MorphSchedule {
+            span0: 1.0,
+            span1: 1.5,
+            duration: 1.0,
+        };
+        let v = wing_point_velocities(&m, "a", "b", &morph).unwrap();
         // Points 1 and 2 are shared with b (the rigid part) and get the full speed.
         assert_eq!(
             v,
