@@ -55,6 +55,8 @@ pub struct Job {
     /// Simulated end time, for progress and ETA.
     pub end_time: Option<f64>,
     pub graceful: GracefulTarget,
+    /// Cores it occupies in a [`CoreBudget`] (the number of MPI ranks).
+    pub cores: usize,
 }
 
 impl Job {
@@ -73,6 +75,7 @@ impl Job {
             app,
             end_time: None,
             graceful: GracefulTarget::Group,
+            cores: 1,
         }
     }
 
@@ -104,6 +107,7 @@ impl Job {
             self.program = program;
             self.args = args;
             self.graceful = GracefulTarget::Leader;
+            self.cores = np;
         }
         self
     }

@@ -1,0 +1,255 @@
+//! One run per work directory: an OS file lock (`flock` via `File::try_lock`) on
+//! `<work>/.lock`, whose text names the holder (PID, host, start time) so a refused run can say
+//! who holds it. The lock dies with its process, so a SIGKILLed run never leaves it stale.
+//! (The holder text is written into the locked file itself, not through `atomic::write`: a
+//! rename would replace the locked inode.)
+
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{self, Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+
+/// Lock file name inside a work directory.
+pub const FILE: &str = ".lock";
+
+/// Who holds (or last held) a lock.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Holder {
+    pub pid: Option<u32>,
+    pub host: String,
+    pub started: String,
+}
+
+impl Holder {
+    fn current() -> Self {
+        Holder {
+            pid: Some(std::process::id()),
+            host: hostname(),
+            started: super::manifest::now_rfc3339(),
+        }
+    }
+
+    /// `pid=…\nhost=…\nstarted=…\n`
+    pub fn to_text(&self) -> String {
+        format!(
+            "pid={}\nhost={}\nstarted={}\n",
+            self.pid.map_or("?".to_string(), |p| p.to_string()),
+            self.host,
+            self.started
+        )
+    }
+
+    /// Parse [`Holder::to_text`]; unknown lines are ignored, missing fields are `?`.
+    pub fn parse(text: &str) -> Self {
+        let mut h = Holder {
+            pid: None,
+            host: "?".into(),
+            started: "?".into(),
+        };
+        for line in text.lines() {
+            match line.split_once('=') {
+                Some(("pid", v)) => h.pid = v.trim().parse().ok(),
+                Some(("host", v)) => h.host = v.trim().to_string(),
+                Some(("started", v)) => h.started = v.trim().to_string(),
+                _ => {}
+            }
+        }
+        h
+    }
+}
+
+/// Errors of the work-directory lock.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    #[error(
+        "work directory {work} is in use by another run: PID {} on {}, started {} (lock file {path}); \
+         wait for it to finish or stop it",
+        holder.pid.map_or("?".to_string(), |p| p.to_string()), holder.host, holder.started
+    )]
+    Held {
+        work: PathBuf,
+        path: PathBuf,
+        holder: Holder,
+    },
+    #[error("cannot lock {path}: {source}")]
+    Io { path: PathBuf, source: io::Error },
+}
+
+/// A held lock; released when dropped (or when the process dies).
+#[derive(Debug)]
+pub struct WorkLock {
+    file: File,
+    path: PathBuf,
+}
+
+fn hostname() -> String {
+    let mut buf = [0u8; 256];
+    // SAFETY: the buffer is valid for its length; gethostname NUL-terminates on success.
+    let rc = unsafe { libc::gethostname(buf.as_mut_ptr().cast(), buf.len()) };
+    if rc != 0 {
+        return "?".to_string();
+    }
+    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
+    String::from_utf8_lossy(&buf[..end]).into_owned()
+}
+
+fn read_holder(file: &mut File) -> Holder {
+    let mut text = String::new();
+    let _ = file
+        .seek(SeekFrom::Start(0))
+        .and_then(|_| file.read_to_string(&mut text));
+    Holder::parse(&text)
+}
+
+impl WorkLock {
+    /// Take the lock of `work` (created if missing), or say who holds it.
+    pub fn acquire(work: &Path) -> Result<WorkLock, LockError> {
+        let path = work.join(FILE);
+        let io_err = |source| LockError::Io {
+            path: path.clone(),
+            source,
+        };
+        std::fs::create_dir_all(work).map_err(io_err)?;
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(io_err)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                let holder = read_holder(&mut file);
+                return Err(LockError::Held {
+                    work: work.to_path_buf(),
+                    path,
+                    holder,
+                });
+            }
+            Err(TryLockError::Error(e)) => return Err(io_err(e)),
+        }
+        let text = Holder::current().to_text();
+        file.set_len(0)
+            .and_then(|_| file.seek(SeekFrom::Start(0)))
+            .and_then(|_| file.write_all(text.as_bytes()))
+            .and_then(|_| file.sync_all())
+            .map_err(io_err)?;
+        Ok(WorkLock { file, path })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Release explicitly (same as dropping).
+    pub fn release(self) {
+        let _ = self.file.unlock();
+    }
+}
+
+/// The holder of the lock of `work` if a live process holds it now, `None` if it is free.
+pub fn holder(work: &Path) -> Result<Option<Holder>, LockError> {
+    let path = work.join(FILE);
+    let mut file = match File::open(&path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+        Err(source) => return Err(LockError::Io { path, source }),
+    };
+    match file.try_lock_shared() {
+        Ok(()) => {
+            let _ = file.unlock();
+            Ok(None)
+        }
+        Err(TryLockError::WouldBlock) => Ok(Some(read_holder(&mut file))),
+        Err(TryLockError::Error(source)) => Err(LockError::Io { path, source }),
+    }
+}
+
+/// Errors of `clean`.
+#[derive(Debug, thiserror::Error)]
+pub enum CleanError {
+    #[error(transparent)]
+    Lock(#[from] LockError),
+    #[error(
+        "{0} does not look like a pipeline work directory (no manifest.json, .lock or log/); not removing it"
+    )]
+    NotAWorkDir(PathBuf),
+    #[error("cannot remove {path}: {source}")]
+    Remove { path: PathBuf, source: io::Error },
+}
+
+/// Remove the run in `work` (the whole directory). Refused while another run holds the lock,
+/// and for directories that are not work directories.
+pub fn clean(work: &Path) -> Result<bool, CleanError> {
+    if !work.exists() {
+        return Ok(false);
+    }
+    let looks_like_work = [super::manifest::FILE, FILE, "log"]
+        .iter()
+        .any(|n| work.join(n).exists());
+    if !looks_like_work {
+        return Err(CleanError::NotAWorkDir(work.to_path_buf()));
+    }
+    let lock = WorkLock::acquire(work)?;
+    let r = std::fs::remove_dir_all(work).map_err(|source| CleanError::Remove {
+        path: work.to_path_buf(),
+        source,
+    });
+    drop(lock);
+    r.map(|_| true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn second_holder_in_the_same_process_is_refused_with_pid_and_time() {
+        let d = tempfile::tempdir().unwrap();
+        let l = WorkLock::acquire(d.path()).unwrap();
+        let e = WorkLock::acquire(d.path()).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains(&format!("PID {}", std::process::id())),
+            "{msg}"
+        );
+        assert!(msg.contains("started 20"), "{msg}");
+        assert_eq!(
+            holder(d.path()).unwrap().unwrap().pid,
+            Some(std::process::id())
+        );
+        drop(l);
+        assert_eq!(holder(d.path()).unwrap(), None);
+        WorkLock::acquire(d.path()).unwrap();
+    }
+
+    #[test]
+    fn holder_text_round_trips() {
+        let h = Holder {
+            pid: Some(42),
+            host: "box".into(),
+            started: "2026-01-01T00:00:00Z".into(),
+        };
+        assert_eq!(Holder::parse(&h.to_text()), h);
+        assert_eq!(Holder::parse("garbage").pid, None);
+    }
+
+    #[test]
+    fn clean_refuses_locked_and_foreign_directories() {
+        let d = tempfile::tempdir().unwrap();
+        let work = d.path().join("run");
+        std::fs::create_dir_all(work.join("log")).unwrap();
+        let l = WorkLock::acquire(&work).unwrap();
+        assert!(matches!(
+            clean(&work),
+            Err(CleanError::Lock(LockError::Held { .. }))
+        ));
+        drop(l);
+        assert!(clean(&work).unwrap());
+        assert!(!work.exists());
+        assert!(!clean(&work).unwrap());
+        let foreign = d.path().join("home");
+        std::fs::create_dir_all(&foreign).unwrap();
+        assert!(matches!(clean(&foreign), Err(CleanError::NotAWorkDir(_))));
+    }
+}

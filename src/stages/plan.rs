@@ -1,0 +1,250 @@
+//! The planner: from the stage graph, the current fingerprints and the manifest, decide per
+//! stage whether it is done, stale (and why), pending, failed, interrupted or forced, and which
+//! stages a run executes (a stage runs when it must, or when any of its dependencies runs).
+
+use super::fingerprint::{self, Change, Summary};
+use super::manifest::{Manifest, Status};
+use super::{GraphError, Stage, Versions};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+
+/// The state of one stage against the manifest.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Decision {
+    /// Recorded done with the same fingerprint.
+    Done,
+    /// Recorded done, but these ingredients changed.
+    Stale(Vec<Change>),
+    /// Never started.
+    Pending,
+    /// The last attempt failed (with its reason).
+    Failed(String),
+    /// The last attempt was interrupted (crash, kill, reboot) or cancelled.
+    Interrupted,
+    /// `--force` named this stage.
+    Forced,
+    /// Up to date itself, but this upstream stage runs.
+    Upstream(String),
+}
+
+impl Decision {
+    /// Whether a run executes the stage.
+    pub fn runs(&self) -> bool {
+        !matches!(self, Decision::Done)
+    }
+}
+
+impl fmt::Display for Decision {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Decision::Done => write!(f, "done"),
+            Decision::Stale(changes) => {
+                write!(f, "stale because ")?;
+                const SHOWN: usize = 3;
+                for (i, c) in changes.iter().take(SHOWN).enumerate() {
+                    if i > 0 {
+                        write!(f, ", ")?;
+                    }
+                    write!(f, "{c}")?;
+                }
+                if changes.len() > SHOWN {
+                    write!(f, " and {} more", changes.len() - SHOWN)?;
+                }
+                Ok(())
+            }
+            Decision::Pending => write!(f, "pending"),
+            Decision::Failed(r) => write!(f, "failed ({r})"),
+            Decision::Interrupted => write!(f, "interrupted (resumes)"),
+            Decision::Forced => write!(f, "forced"),
+            Decision::Upstream(d) => write!(f, "upstream {d} runs"),
+        }
+    }
+}
+
+/// The plan for one stage.
+#[derive(Debug, Clone)]
+pub struct StagePlan {
+    pub name: String,
+    pub decision: Decision,
+    pub fingerprint: String,
+    pub summary: Summary,
+}
+
+impl StagePlan {
+    pub fn runs(&self) -> bool {
+        self.decision.runs()
+    }
+}
+
+/// Stages in dependency order with their decisions.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub stages: Vec<StagePlan>,
+}
+
+impl Plan {
+    /// Names of the stages a run executes, in order.
+    pub fn to_run(&self) -> Vec<&str> {
+        self.stages
+            .iter()
+            .filter(|s| s.runs())
+            .map(|s| s.name.as_str())
+            .collect()
+    }
+
+    pub fn get(&self, name: &str) -> Option<&StagePlan> {
+        self.stages.iter().find(|s| s.name == name)
+    }
+}
+
+impl fmt::Display for Plan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for s in &self.stages {
+            writeln!(f, "{}: {}", s.name, s.decision)?;
+        }
+        Ok(())
+    }
+}
+
+/// Indices of `stages` in dependency order (definition order among independent stages);
+/// duplicate names, unknown dependencies and cycles are errors.
+pub fn topo_order(stages: &[&dyn Stage]) -> Result<Vec<usize>, GraphError> {
+    let mut index = BTreeMap::new();
+    for (i, s) in stages.iter().enumerate() {
+        if index.insert(s.name().to_string(), i).is_some() {
+            return Err(GraphError::Duplicate(s.name().to_string()));
+        }
+    }
+    for s in stages {
+        for d in s.deps() {
+            if !index.contains_key(*d) {
+                return Err(GraphError::UnknownDep {
+                    stage: s.name().to_string(),
+                    dep: d.to_string(),
+                });
+            }
+        }
+    }
+    let mut placed = BTreeSet::new();
+    let mut order = Vec::with_capacity(stages.len());
+    while order.len() < stages.len() {
+        let next = stages.iter().enumerate().find(|(i, s)| {
+            !placed.contains(i) && s.deps().iter().all(|d| placed.contains(&index[*d]))
+        });
+        match next {
+            Some((i, _)) => {
+                placed.insert(i);
+                order.push(i);
+            }
+            None => {
+                let left: Vec<String> = stages
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !placed.contains(i))
+                    .map(|(_, s)| s.name().to_string())
+                    .collect();
+                return Err(GraphError::Cycle(left.join(", ")));
+            }
+        }
+    }
+    Ok(order)
+}
+
+/// Every stage that depends on `name`, directly or not, plus `name` itself.
+pub fn with_dependents(stages: &[&dyn Stage], name: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::from([name.to_string()]);
+    loop {
+        let before = out.len();
+        for s in stages {
+            if s.deps().iter().any(|d| out.contains(*d)) {
+                out.insert(s.name().to_string());
+            }
+        }
+        if out.len() == before {
+            return out;
+        }
+    }
+}
+
+/// Plan a run: per stage (in dependency order) its fingerprint and decision. `force` names
+/// stages to rerun (with their dependents).
+pub fn plan(
+    stages: &[&dyn Stage],
+    manifest: &Manifest,
+    versions: &Versions,
+    force: &[String],
+) -> Result<Plan, GraphError> {
+    let order = topo_order(stages)?;
+    for f in force {
+        if !stages.iter().any(|s| s.name() == f) {
+            return Err(GraphError::UnknownForce {
+                name: f.clone(),
+                known: stages
+                    .iter()
+                    .map(|s| s.name().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+    }
+    let forced: BTreeSet<&str> = force.iter().map(String::as_str).collect();
+    let mut fps: BTreeMap<String, String> = BTreeMap::new();
+    let mut runs: BTreeSet<String> = BTreeSet::new();
+    let mut out = Vec::with_capacity(order.len());
+    for i in order {
+        let s = stages[i];
+        let upstream: Vec<(String, String)> = s
+            .deps()
+            .iter()
+            .map(|d| (d.to_string(), fps[*d].clone()))
+            .collect();
+        let summary = fingerprint::summarize(
+            &s.inputs(),
+            &s.templates(),
+            &upstream,
+            &versions.program,
+            &versions.openfoam,
+        );
+        let fp = fingerprint::fingerprint(&summary);
+        let own = match manifest.stages.get(s.name()) {
+            _ if forced.contains(s.name()) => Decision::Forced,
+            None => Decision::Pending,
+            Some(r) => match &r.status {
+                Status::Running | Status::Cancelled => Decision::Interrupted,
+                Status::Failed { reason, .. } => Decision::Failed(reason.clone()),
+                Status::Done if r.fingerprint == fp => Decision::Done,
+                Status::Done => {
+                    let changes = fingerprint::diff(&r.inputs, &summary);
+                    if changes.is_empty() {
+                        // Same keys and hashes but another fingerprint: an older hashing scheme.
+                        Decision::Stale(vec![Change::Changed {
+                            key: "fingerprint scheme".into(),
+                            old: None,
+                            new: None,
+                        }])
+                    } else {
+                        Decision::Stale(changes)
+                    }
+                }
+            },
+        };
+        let decision = match own {
+            Decision::Done => match s.deps().iter().find(|d| runs.contains(**d)) {
+                Some(d) => Decision::Upstream(d.to_string()),
+                None => Decision::Done,
+            },
+            other => other,
+        };
+        if decision.runs() {
+            runs.insert(s.name().to_string());
+        }
+        fps.insert(s.name().to_string(), fp.clone());
+        out.push(StagePlan {
+            name: s.name().to_string(),
+            decision,
+            fingerprint: fp,
+            summary,
+        });
+    }
+    Ok(Plan { stages: out })
+}
