@@ -1,0 +1,597 @@
+//! The stage engine on a fake nine-stage chain shaped like the real one (geometry .. report):
+//! planner decisions (done / stale because X / pending / failed / interrupted), --force,
+//! changing one input reruns only its dependents, failure stops downstream and resumes after
+//! the fix, a crash between a stage's output and its manifest record reruns it, the lock
+//! refuses a second process, and supervised jobs inside stages (failure tail, cancel, budget).
+
+use pipeline::runner::{CoreBudget, Job, RunError, Supervision};
+use pipeline::stages::{
+    Decision, Engine, EngineError, FnStage, LockError, Manifest, Stage, StageError, Status,
+    Versions, WorkLock,
+};
+use serde_json::{Value, json};
+use std::cell::RefCell;
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn versions() -> Versions {
+    Versions {
+        program: "0.1.0".into(),
+        openfoam: "openfoam.com v1912".into(),
+    }
+}
+
+fn spec() -> Value {
+    json!({
+        "wing": {"chord": 0.6, "span0": 1.5, "span1": 2.0, "naca": "0012"},
+        "cfd": {
+            "mesh": {"surface_level": 3, "layers": 2},
+            "steady": {"iterations": 150},
+            "dt": 0.001,
+            "settle": {"t_end": 2.8}
+        },
+        "morph": {"t_morph": 0.8},
+        "structure": {"mass": 1.2},
+        "flutter": {"speeds": [10.0, 60.0], "n": 100},
+        "report": {"formats": ["csv", "svg"]}
+    })
+}
+
+/// The chain: (name, deps, inputs picked from the spec).
+fn chain<'a>(
+    spec: &Value,
+    ran: &'a RefCell<Vec<String>>,
+    fail: Option<&'a str>,
+) -> Vec<FnStage<'a>> {
+    let defs: Vec<(&str, Vec<&'a str>, Value)> = vec![
+        ("geometry", vec![], json!({"wing": spec["wing"]})),
+        (
+            "mesh",
+            vec!["geometry"],
+            json!({"cfd": {"mesh": spec["cfd"]["mesh"]}}),
+        ),
+        (
+            "init",
+            vec!["mesh"],
+            json!({"cfd": {"steady": spec["cfd"]["steady"]}}),
+        ),
+        (
+            "morph",
+            vec!["init"],
+            json!({"morph": spec["morph"], "cfd": {"dt": spec["cfd"]["dt"]}}),
+        ),
+        (
+            "settle",
+            vec!["morph"],
+            json!({"cfd": {"settle": spec["cfd"]["settle"]}}),
+        ),
+        ("forces", vec!["settle"], json!({})),
+        ("slopes", vec!["forces"], json!({"wing": spec["wing"]})),
+        (
+            "flutter",
+            vec!["slopes"],
+            json!({"flutter": spec["flutter"], "structure": spec["structure"]}),
+        ),
+        ("report", vec!["flutter"], json!({"report": spec["report"]})),
+    ];
+    defs.into_iter()
+        .map(|(name, deps, inputs)| {
+            let n = name.to_string();
+            let s = FnStage::new(name, &deps, inputs, move |ctx| {
+                ran.borrow_mut().push(n.clone());
+                if fail == Some(n.as_str()) {
+                    return Err(StageError::Failed(format!("{n}: 3 mesh checks failed")));
+                }
+                // Upstream outputs are visible.
+                if n != "geometry" {
+                    assert!(ctx.output("geometry").is_some(), "{n} misses geometry");
+                }
+                let f = ctx.work.join(format!("{n}.out"));
+                std::fs::write(&f, &n).map_err(|source| StageError::Io {
+                    path: f.clone(),
+                    source,
+                })?;
+                Ok(json!({"file": f}))
+            });
+            if name == "mesh" {
+                s.with_template("snappyHexMeshDict", "castellatedMesh true;\n")
+            } else {
+                s
+            }
+        })
+        .collect()
+}
+
+fn engine<'a>(stages: &'a [FnStage<'a>], work: &Path) -> Engine<'a> {
+    let refs: Vec<&dyn Stage> = stages.iter().map(|s| s as &dyn Stage).collect();
+    let mut e = Engine::new(refs, work, versions()).unwrap();
+    e.catch_signals = false;
+    e
+}
+
+fn run(
+    spec: &Value,
+    work: &Path,
+    force: &[&str],
+    fail: Option<&str>,
+) -> (Vec<String>, String, Result<(), String>) {
+    let ran = RefCell::new(Vec::new());
+    let stages = chain(spec, &ran, fail);
+    let e = engine(&stages, work);
+    let mut out = Vec::new();
+    let force: Vec<String> = force.iter().map(|s| s.to_string()).collect();
+    let r = e
+        .run(&force, &mut out)
+        .map(|_| ())
+        .map_err(|e| e.to_string());
+    (ran.take(), String::from_utf8(out).unwrap(), r)
+}
+
+fn status(spec: &Value, work: &Path) -> Vec<(String, Decision)> {
+    let ran = RefCell::new(Vec::new());
+    let stages = chain(spec, &ran, None);
+    let e = engine(&stages, work);
+    e.status()
+        .unwrap()
+        .plan
+        .stages
+        .into_iter()
+        .map(|s| (s.name, s.decision))
+        .collect()
+}
+
+const ALL: [&str; 9] = [
+    "geometry", "mesh", "init", "morph", "settle", "forces", "slopes", "flutter", "report",
+];
+
+#[test]
+fn first_run_runs_everything_then_a_rerun_runs_nothing() {
+    let d = tempfile::tempdir().unwrap();
+    let s = spec();
+    assert!(
+        status(&s, d.path())
+            .iter()
+            .all(|(_, dec)| *dec == Decision::Pending)
+    );
+    let (ran, out, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, ALL);
+    assert!(out.contains("mesh: runs (pending)"), "{out}");
+    let t = Instant::now();
+    let (ran, out, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert!(ran.is_empty(), "{ran:?}");
+    assert!(t.elapsed() < Duration::from_secs(1));
+    assert_eq!(out.lines().count(), 9);
+    assert!(out.lines().all(|l| l.ends_with(": done, skipped")), "{out}");
+    assert!(
+        status(&s, d.path())
+            .iter()
+            .all(|(_, dec)| *dec == Decision::Done)
+    );
+    let m = Manifest::load(d.path()).unwrap();
+    assert_eq!(m.stages.len(), 9);
+    let mesh = &m.stages["mesh"];
+    assert_eq!(mesh.status, Status::Done);
+    assert!(mesh.inputs.contains_key("cfd.mesh.surface_level"));
+    assert!(mesh.inputs.contains_key("template:snappyHexMeshDict"));
+    assert!(mesh.inputs.contains_key("upstream:geometry"));
+    assert!(mesh.ended.is_some() && mesh.started.ends_with('Z'));
+}
+
+#[test]
+fn changing_a_mesh_setting_reruns_mesh_and_downstream_and_says_why() {
+    let d = tempfile::tempdir().unwrap();
+    let mut s = spec();
+    run(&s, d.path(), &[], None).2.unwrap();
+    s["cfd"]["mesh"]["surface_level"] = json!(4);
+    let st = status(&s, d.path());
+    assert_eq!(st[0].1, Decision::Done);
+    assert_eq!(
+        st[1].1.to_string(),
+        "stale because cfd.mesh.surface_level changed (3 -> 4)"
+    );
+    assert_eq!(st[2].1.to_string(), "stale because upstream mesh changed");
+    let (ran, out, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, &ALL[1..]);
+    assert!(out.contains("geometry: done, skipped"), "{out}");
+    assert!(
+        out.contains("mesh: runs (stale because cfd.mesh.surface_level changed (3 -> 4))"),
+        "{out}"
+    );
+}
+
+#[test]
+fn changing_only_a_flutter_setting_reruns_only_flutter_and_report() {
+    let d = tempfile::tempdir().unwrap();
+    let mut s = spec();
+    run(&s, d.path(), &[], None).2.unwrap();
+    s["flutter"]["n"] = json!(200);
+    let (ran, out, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, ["flutter", "report"]);
+    assert!(
+        out.contains("flutter: runs (stale because flutter.n changed (100 -> 200))"),
+        "{out}"
+    );
+    assert!(
+        out.contains("report: runs (stale because upstream flutter changed)"),
+        "{out}"
+    );
+}
+
+#[test]
+fn force_reruns_a_stage_and_its_dependents_only() {
+    let d = tempfile::tempdir().unwrap();
+    let s = spec();
+    run(&s, d.path(), &[], None).2.unwrap();
+    let (ran, out, r) = run(&s, d.path(), &["slopes"], None);
+    r.unwrap();
+    assert_eq!(ran, ["slopes", "flutter", "report"]);
+    assert!(out.contains("slopes: runs (forced)"), "{out}");
+    assert!(
+        out.contains("flutter: runs (upstream slopes runs)"),
+        "{out}"
+    );
+    let (_, _, r) = run(&s, d.path(), &["nosuch"], None);
+    assert!(r.unwrap_err().contains("--force nosuch: no such stage"));
+}
+
+#[test]
+fn template_and_version_changes_are_named() {
+    let d = tempfile::tempdir().unwrap();
+    let s = spec();
+    run(&s, d.path(), &[], None).2.unwrap();
+    // A changed template text.
+    let ran = RefCell::new(Vec::new());
+    let mut stages = chain(&s, &ran, None);
+    stages[1] = FnStage::new(
+        "mesh",
+        &["geometry"],
+        json!({"cfd": {"mesh": s["cfd"]["mesh"]}}),
+        |_| Ok(json!({})),
+    )
+    .with_template("snappyHexMeshDict", "castellatedMesh false;\n");
+    let e = engine(&stages, d.path());
+    let p = e.plan(&[]).unwrap();
+    assert_eq!(
+        p.stages[1].decision.to_string(),
+        "stale because template snappyHexMeshDict changed"
+    );
+    // A new OpenFOAM version makes every stage stale.
+    let stages = chain(&s, &ran, None);
+    let refs: Vec<&dyn Stage> = stages.iter().map(|s| s as &dyn Stage).collect();
+    let v = Versions {
+        openfoam: "openfoam.org 11".into(),
+        ..versions()
+    };
+    let e = Engine::new(refs, d.path(), v).unwrap();
+    let p = e.plan(&[]).unwrap();
+    assert_eq!(
+        p.stages[0].decision.to_string(),
+        "stale because OpenFOAM version changed (openfoam.com v1912 -> openfoam.org 11)"
+    );
+    assert_eq!(p.to_run().len(), 9);
+}
+
+#[test]
+fn a_failure_stops_downstream_and_the_run_resumes_after_the_fix() {
+    let d = tempfile::tempdir().unwrap();
+    let s = spec();
+    let (ran, out, r) = run(&s, d.path(), &[], Some("morph"));
+    let err = r.unwrap_err();
+    assert_eq!(ran, ["geometry", "mesh", "init", "morph"]);
+    assert!(
+        err.contains("stage morph failed: morph: 3 mesh checks failed"),
+        "{err}"
+    );
+    assert!(
+        out.contains("morph: failed: morph: 3 mesh checks failed"),
+        "{out}"
+    );
+    assert!(!d.path().join("settle.out").exists());
+    let st = status(&s, d.path());
+    assert_eq!(st[2].1, Decision::Done);
+    assert_eq!(st[3].1.to_string(), "failed (morph: 3 mesh checks failed)");
+    assert_eq!(st[4].1, Decision::Pending);
+    // Fixed: continues at morph.
+    let (ran, out, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, &ALL[3..]);
+    assert!(
+        out.contains("morph: runs (failed (morph: 3 mesh checks failed))"),
+        "{out}"
+    );
+}
+
+#[test]
+fn graph_errors() {
+    let ok = |_: &pipeline::stages::StageContext| Ok(json!({}));
+    let d = tempfile::tempdir().unwrap();
+    let a = FnStage::new("a", &["b"], json!({}), ok);
+    let b = FnStage::new("b", &["a"], json!({}), ok);
+    let e = Engine::new(vec![&a, &b], d.path(), versions())
+        .err()
+        .unwrap();
+    assert_eq!(
+        e.to_string(),
+        "the stages a, b depend on each other in a cycle"
+    );
+    let c = FnStage::new("c", &["zzz"], json!({}), ok);
+    let e = Engine::new(vec![&c], d.path(), versions()).err().unwrap();
+    assert_eq!(
+        e.to_string(),
+        "stage c depends on zzz, which is not a stage"
+    );
+    let c2 = FnStage::new("c", &[], json!({}), ok);
+    let c3 = FnStage::new("c", &[], json!({}), ok);
+    let e = Engine::new(vec![&c2, &c3], d.path(), versions())
+        .err()
+        .unwrap();
+    assert_eq!(e.to_string(), "stage c is defined twice");
+}
+
+// ---- Tests that need a second process: the test binary re-runs itself in "child mode". ----
+
+const CHILD: &str = "PIPELINE_STAGES_TEST_CHILD";
+
+fn spawn_child(mode: &str, work: &Path) -> std::process::Child {
+    Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "child_entry", "--nocapture", "--test-threads=1"])
+        .env(CHILD, mode)
+        .env("PIPELINE_WORK", work)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// Child-process behaviours; a no-op in a normal test run.
+#[test]
+fn child_entry() {
+    let Ok(mode) = std::env::var(CHILD) else {
+        return;
+    };
+    let work = std::path::PathBuf::from(std::env::var("PIPELINE_WORK").unwrap());
+    match mode.as_str() {
+        "hold-lock" => {
+            let _l = WorkLock::acquire(&work).unwrap();
+            std::fs::write(work.join("child.ready"), "").unwrap();
+            std::thread::sleep(Duration::from_secs(30));
+        }
+        "crash-after-output" => {
+            // init writes its output file, then the process dies before the manifest says done.
+            let s = spec();
+            let ran = RefCell::new(Vec::new());
+            let mut stages = chain(&s, &ran, None);
+            let w = work.clone();
+            stages[2] = FnStage::new(
+                "init",
+                &["mesh"],
+                json!({"cfd": {"steady": s["cfd"]["steady"]}}),
+                move |_| {
+                    std::fs::write(w.join("init.out"), "init").unwrap();
+                    std::process::abort();
+                },
+            );
+            let e = engine(&stages, &work);
+            let _ = e.run(&[], &mut std::io::sink());
+        }
+        other => panic!("unknown child mode {other}"),
+    }
+}
+
+#[test]
+fn the_lock_refuses_a_second_process_and_names_it() {
+    let d = tempfile::tempdir().unwrap();
+    let mut child = spawn_child("hold-lock", d.path());
+    let t = Instant::now();
+    while !d.path().join("child.ready").exists() {
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "child did not take the lock"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let ran = RefCell::new(Vec::new());
+    let stages = chain(&spec(), &ran, None);
+    let e = engine(&stages, d.path());
+    let err = e.run(&[], &mut std::io::sink()).unwrap_err();
+    match &err {
+        EngineError::Lock(LockError::Held { holder, .. }) => {
+            assert_eq!(holder.pid, Some(child.id()))
+        }
+        other => panic!("{other:?}"),
+    }
+    let msg = err.to_string();
+    assert!(
+        msg.contains(&format!("PID {}", child.id())) && msg.contains("started 20"),
+        "{msg}"
+    );
+    assert!(ran.borrow().is_empty());
+    assert_eq!(e.status().unwrap().running.unwrap().pid, Some(child.id()));
+    assert!(
+        pipeline::stages::clean(d.path()).is_err(),
+        "clean must refuse while locked"
+    );
+    // SIGKILL the holder: the OS releases the lock, the next run proceeds.
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(e.status().unwrap().running.is_none());
+    e.run(&[], &mut std::io::sink()).unwrap();
+    assert_eq!(ran.borrow().len(), 9);
+}
+
+#[test]
+fn a_crash_between_output_and_manifest_reruns_that_stage() {
+    let d = tempfile::tempdir().unwrap();
+    let st = spawn_child("crash-after-output", d.path()).wait().unwrap();
+    assert!(!st.success());
+    assert!(
+        d.path().join("init.out").exists(),
+        "the stage wrote its output before the crash"
+    );
+    let m = Manifest::load(d.path()).unwrap();
+    assert_eq!(m.stages["mesh"].status, Status::Done);
+    assert_eq!(m.stages["init"].status, Status::Running);
+    let s = spec();
+    let st = status(&s, d.path());
+    assert_eq!(st[2].1, Decision::Interrupted);
+    let (ran, out, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, &ALL[2..]);
+    assert!(out.contains("init: runs (interrupted (resumes))"), "{out}");
+}
+
+// ---- Supervised jobs inside stages. ----
+
+fn quick() -> Supervision {
+    Supervision {
+        stop_grace: Duration::from_millis(500),
+        term_grace: Duration::from_millis(500),
+        fatal_grace: Duration::from_millis(500),
+        ..Supervision::default()
+    }
+}
+
+#[test]
+fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
+    let d = tempfile::tempdir().unwrap();
+    let work = d.path().to_path_buf();
+    let geo = FnStage::new("geometry", &[], json!({}), |_| Ok(json!({})));
+    let mesh = FnStage::new("mesh", &["geometry"], json!({}), |ctx| {
+        let job = ctx.job(
+            "/bin/sh",
+            &[
+                "-c",
+                "echo 'Time = 1'; echo '--> FOAM FATAL ERROR: '; echo 'bad mesh'; exit 1",
+            ],
+            ctx.work,
+        );
+        ctx.run_job(&job)?;
+        Ok(json!({}))
+    });
+    let init = FnStage::new("init", &["mesh"], json!({}), |_| Ok(json!({})));
+    let mut e = Engine::new(vec![&geo, &mesh, &init], &work, versions()).unwrap();
+    e.catch_signals = false;
+    e.supervision = quick();
+    let err = e.run(&[], &mut std::io::sink()).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("stage mesh failed: mesh/sh failed: OpenFOAM fatal error"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("log/mesh/sh.1.log") && msg.contains("bad mesh"),
+        "{msg}"
+    );
+    let m = Manifest::load(&work).unwrap();
+    match &m.stages["mesh"].status {
+        Status::Failed { reason, message } => {
+            assert!(reason.contains("OpenFOAM fatal error"), "{reason}");
+            assert!(message.contains("bad mesh"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(!m.stages.contains_key("init"));
+}
+
+#[test]
+fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
+    let d = tempfile::tempdir().unwrap();
+    let work = d.path().to_path_buf();
+    let solve = FnStage::new("morph", &[], json!({}), |ctx| {
+        let script =
+            "trap 'echo stopping; exit 0' USR1; while true; do echo 'Time = 0.1'; sleep 0.05; done";
+        let job = ctx.job("/bin/sh", &["-c", script], ctx.work);
+        ctx.run_job(&job)?;
+        Ok(json!({}))
+    });
+    let after = FnStage::new("settle", &["morph"], json!({}), |_| Ok(json!({})));
+    let mut e = Engine::new(vec![&solve, &after], &work, versions()).unwrap();
+    e.catch_signals = false;
+    e.supervision = quick();
+    let token = e.cancel_token();
+    std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(400));
+        token.cancel();
+    });
+    let err = e.run(&[], &mut std::io::sink()).unwrap_err();
+    assert!(
+        matches!(err, EngineError::Cancelled { ref stage } if stage == "morph"),
+        "{err:?}"
+    );
+    let m = Manifest::load(&work).unwrap();
+    assert_eq!(m.stages["morph"].status, Status::Cancelled);
+    assert!(!m.stages.contains_key("settle"));
+    let log = std::fs::read_to_string(work.join("log/morph/sh.1.log")).unwrap();
+    assert!(log.ends_with("stopping\n"), "{log}");
+}
+
+fn concurrent_wall(budget: usize) -> Duration {
+    let d = tempfile::tempdir().unwrap();
+    let work = d.path().to_path_buf();
+    let wall = RefCell::new(Duration::ZERO);
+    let cases = FnStage::new("forces", &[], json!({}), |ctx| {
+        let jobs: Vec<Job> = (0..2)
+            .map(|i| {
+                ctx.job("/bin/sh", &["-c", "sleep 0.6; echo End"], ctx.work)
+                    .label(&format!("forces/aoa{i}"))
+            })
+            .collect();
+        let t = Instant::now();
+        for r in ctx.run_jobs(&jobs) {
+            r?;
+        }
+        *wall.borrow_mut() = t.elapsed();
+        Ok(json!({}))
+    });
+    let mut e = Engine::new(vec![&cases], &work, versions()).unwrap();
+    e.catch_signals = false;
+    e.budget = CoreBudget::new(budget);
+    e.run(&[], &mut std::io::sink()).unwrap();
+    let logs = std::fs::read_dir(work.join("log/forces")).unwrap().count();
+    assert_eq!(logs, 3, "two numbered logs and the latest link");
+    wall.take()
+}
+
+#[test]
+fn independent_cases_run_concurrently_within_the_core_budget() {
+    let two = concurrent_wall(2);
+    assert!(two < Duration::from_millis(1100), "budget 2: {two:?}");
+    let one = concurrent_wall(1);
+    assert!(one >= Duration::from_millis(1200), "budget 1: {one:?}");
+}
+
+#[test]
+fn the_first_failing_case_stops_the_others() {
+    let d = tempfile::tempdir().unwrap();
+    let work = d.path().to_path_buf();
+    let results = RefCell::new(Vec::new());
+    let cases = FnStage::new("forces", &[], json!({}), |ctx| {
+        let ok = ctx.job(
+            "/bin/sh",
+            &["-c", "trap 'exit 0' USR1; sleep 20 & wait"],
+            ctx.work,
+        );
+        let bad = ctx.job("/bin/sh", &["-c", "sleep 0.2; exit 4"], ctx.work);
+        let t = Instant::now();
+        *results.borrow_mut() = ctx.run_jobs(&[ok, bad]);
+        assert!(t.elapsed() < Duration::from_secs(10));
+        Ok(json!({}))
+    });
+    let mut e = Engine::new(vec![&cases], &work, versions()).unwrap();
+    e.catch_signals = false;
+    e.supervision = quick();
+    e.budget = CoreBudget::new(2);
+    e.run(&[], &mut std::io::sink()).unwrap();
+    let r = results.take();
+    assert!(
+        matches!(r[0], Err(RunError::Cancelled { .. })),
+        "{:?}",
+        r[0]
+    );
+    assert!(matches!(r[1], Err(RunError::Failed { .. })), "{:?}", r[1]);
+}
