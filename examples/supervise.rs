@@ -1,0 +1,51 @@
+//! Run OpenFOAM applications one after another under the pipeline supervisor.
+//!
+//! `supervise CASE LOGDIR APP [APP ...]` runs each APP (no arguments) in CASE with the minimal
+//! OpenFOAM environment, logging to `LOGDIR/<app>.N.log`, with log scanning and progress
+//! (`SUPERVISE_PROGRESS=off` disables the display). Ctrl-C stops the solver gracefully.
+//! Used by `benches/supervisor.sh` to measure the supervisor's overhead.
+
+use pipeline::runner::{CancelToken, Job, ProgressHub, Supervision, cancel_on_signals, supervise};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[tokio::main(flavor = "multi_thread", worker_threads = 2)]
+async fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.len() < 3 {
+        eprintln!("usage: supervise CASE LOGDIR APP [APP ...]");
+        return ExitCode::from(2);
+    }
+    let case = PathBuf::from(&args[0]);
+    let log_dir = PathBuf::from(&args[1]);
+    let cancel = CancelToken::new();
+    if let Err(e) = cancel_on_signals(cancel.clone()) {
+        eprintln!("supervise: cannot install signal handlers: {e}");
+        return ExitCode::from(2);
+    }
+    let progress = match std::env::var("SUPERVISE_PROGRESS").as_deref() {
+        Ok("off") => ProgressHub::Off,
+        _ => ProgressHub::auto(),
+    };
+    let sup = Supervision {
+        progress,
+        ..Supervision::default()
+    };
+    for app in &args[2..] {
+        let job = Job::new(app, &[], &case, &log_dir).openfoam_env();
+        match supervise(&job, &sup, &cancel).await {
+            Ok(f) => eprintln!(
+                "{app}: ok, {} steps, last time {:?}, {:.2} s, log {}",
+                f.steps,
+                f.last_time,
+                f.wall.as_secs_f64(),
+                f.log.display()
+            ),
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}

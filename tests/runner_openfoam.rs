@@ -1,0 +1,195 @@
+//! The supervisor with the real OpenFOAM (Debian v1912) on a tiny lid-driven cavity written by
+//! `benches/supervisor.sh write-case`: a normal run, the graceful SIGUSR1 stop
+//! (`stopAtWriteNowSignal 10`) and resume from the written time, a real FOAM FATAL ERROR, and
+//! a 2-rank MPI run. Each test prints a message and passes when OpenFOAM is absent.
+
+use pipeline::runner::{CancelToken, Failure, Job, Reason, RunError, Supervision, supervise};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+fn have(app: &str) -> bool {
+    let found = Path::new("/usr/bin").join(app).exists();
+    if !found {
+        eprintln!("skipping: OpenFOAM application {app} not found in /usr/bin");
+    }
+    found
+}
+
+/// Write the cavity case with `steps` icoFoam steps (dt 0.005) into `dir`.
+fn cavity(dir: &Path, steps: u32) -> PathBuf {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/supervisor.sh");
+    let case = dir.join("cavity");
+    let st = std::process::Command::new("/bin/sh")
+        .arg(script)
+        .args(["write-case", case.to_str().unwrap(), &steps.to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    case
+}
+
+fn job(app: &str, args: &[&str], case: &Path) -> Job {
+    Job::new(app, args, case, &case.join("log")).openfoam_env()
+}
+
+async fn run_ok(j: &Job) -> pipeline::runner::Finished {
+    match supervise(j, &Supervision::default(), &CancelToken::new()).await {
+        Ok(f) => f,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// Time directories other than 0 (names that parse as numbers).
+fn time_dirs(case: &Path) -> Vec<f64> {
+    let mut v: Vec<f64> = std::fs::read_dir(case)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().to_str()?.parse::<f64>().ok())
+        .filter(|t| *t > 0.0)
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+#[tokio::test]
+async fn blockmesh_and_icofoam_run_to_the_end() {
+    if !have("icoFoam") || !have("blockMesh") {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = cavity(d.path(), 200);
+    let b = run_ok(&job("blockMesh", &[], &case)).await;
+    assert_eq!(b.steps, 0);
+    let f = run_ok(&job("icoFoam", &[], &case).end_time(1.0)).await;
+    // 200 steps of dt = 0.005 end at t = 1.
+    assert_eq!(f.steps, 200);
+    assert!(
+        (f.last_time.unwrap() - 1.0).abs() < 1e-12,
+        "{:?}",
+        f.last_time
+    );
+    let log = std::fs::read_to_string(&f.log).unwrap();
+    assert!(
+        log.trim_end().ends_with("End"),
+        "{}",
+        &log[log.len().saturating_sub(300)..]
+    );
+    assert!(log.contains("sigStopAtWriteNow : Enabling writing and stopping upon signal 10"));
+}
+
+#[tokio::test]
+async fn sigusr1_writes_the_current_time_and_the_run_resumes_from_it() {
+    if !have("icoFoam") || !have("blockMesh") {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    // Far more steps than we let it run; writeInterval 1000 steps, so any early time directory
+    // was written by the graceful stop.
+    let case = cavity(d.path(), 100_000);
+    run_ok(&job("blockMesh", &[], &case)).await;
+    let cancel = CancelToken::new();
+    let c2 = cancel.clone();
+    tokio::spawn(async move {
+        tokio::time::sleep(Duration::from_millis(800)).await;
+        c2.cancel();
+    });
+    let r = supervise(
+        &job("icoFoam", &[], &case),
+        &Supervision::default(),
+        &cancel,
+    )
+    .await;
+    let (stopped_at, log) = match r {
+        Err(RunError::Cancelled {
+            graceful: true,
+            last_time: Some(t),
+            log,
+            ..
+        }) => (t, log),
+        other => panic!("expected a graceful stop, got {other:?}"),
+    };
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(
+        text.contains("sigStopAtWriteNow : setting up write and stop"),
+        "{text:.2000}"
+    );
+    assert!(text.trim_end().ends_with("End"));
+    let written = time_dirs(&case);
+    // The latest time directory is the step at which it stopped (within one step of the last
+    // `Time =` seen), not a regular write (every 1000 steps = 5 s).
+    let t0 = *written.last().unwrap();
+    assert!(
+        (t0 - stopped_at).abs() <= 0.005 + 1e-9,
+        "{written:?} vs {stopped_at}"
+    );
+    // Resume: startFrom latestTime, 10 more steps.
+    let dict = case.join("system/controlDict");
+    let cd = std::fs::read_to_string(&dict).unwrap();
+    let cd = cd.replace("endTime 500;", &format!("endTime {};", t0 + 0.05));
+    assert!(cd.contains(&format!("endTime {};", t0 + 0.05)));
+    std::fs::write(&dict, cd).unwrap();
+    let f = run_ok(&job("icoFoam", &[], &case)).await;
+    assert_eq!(f.log.file_name().unwrap(), "icoFoam.2.log");
+    assert_eq!(f.steps, 10);
+    assert!(
+        (f.last_time.unwrap() - (t0 + 0.05)).abs() < 1e-9,
+        "{:?}",
+        f.last_time
+    );
+}
+
+#[tokio::test]
+async fn a_missing_field_is_a_foam_fatal_error_with_its_message() {
+    if !have("icoFoam") || !have("blockMesh") {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = cavity(d.path(), 10);
+    run_ok(&job("blockMesh", &[], &case)).await;
+    std::fs::remove_file(case.join("0/p")).unwrap();
+    let e = supervise(
+        &job("icoFoam", &[], &case),
+        &Supervision::default(),
+        &CancelToken::new(),
+    )
+    .await
+    .unwrap_err();
+    match &e {
+        RunError::Failed {
+            reason: Reason::Log(Failure::FoamFatal(_)),
+            tail,
+            ..
+        } => {
+            assert!(
+                tail.contains("cannot find file") && tail.contains("0/p"),
+                "{tail}"
+            );
+            assert!(tail.contains("FOAM exiting"), "{tail}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[tokio::test]
+async fn two_mpi_ranks() {
+    if !have("icoFoam") || !have("decomposePar") || !Path::new("/usr/bin/mpirun").exists() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = cavity(d.path(), 40);
+    std::fs::write(
+        case.join("system/decomposeParDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
+         numberOfSubdomains 2;\nmethod simple;\nsimpleCoeffs { n (2 1 1); delta 0.001; }\n",
+    )
+    .unwrap();
+    run_ok(&job("blockMesh", &[], &case)).await;
+    run_ok(&job("decomposePar", &[], &case)).await;
+    let j = job("icoFoam", &[], &case).mpi(2);
+    assert_eq!(j.program, "mpirun");
+    assert_eq!(j.cores, 2);
+    let f = run_ok(&j).await;
+    assert_eq!(f.steps, 40);
+    let log = std::fs::read_to_string(&f.log).unwrap();
+    assert!(log.contains("nProcs : 2"), "{log:.1500}");
+    assert!(log.contains("Finalising parallel run"));
+}
