@@ -539,6 +539,7 @@ fn concurrent_wall(budget: usize) -> Duration {
             .map(|i| {
                 ctx.job("/bin/sh", &["-c", "sleep 0.6; echo End"], ctx.work)
                     .label(&format!("forces/aoa{i}"))
+                    .log_name(&format!("sh.aoa{i}"))
             })
             .collect();
         let t = Instant::now();
@@ -552,8 +553,12 @@ fn concurrent_wall(budget: usize) -> Duration {
     e.catch_signals = false;
     e.budget = CoreBudget::new(budget);
     e.run(&[], &mut std::io::sink()).unwrap();
-    let logs = std::fs::read_dir(work.join("log/forces")).unwrap().count();
-    assert_eq!(logs, 3, "two numbered logs and the latest link");
+    let dir = work.join("log/forces");
+    for i in 0..2 {
+        let log = std::fs::read_to_string(dir.join(format!("sh.aoa{i}.1.log"))).unwrap();
+        assert_eq!(log, "End\n");
+        assert!(dir.join(format!("sh.aoa{i}.latest.log")).exists());
+    }
     wall.take()
 }
 

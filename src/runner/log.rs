@@ -60,7 +60,7 @@ pub fn create_next(dir: &Path, app: &str) -> io::Result<(PathBuf, File)> {
 /// Atomically replace the `<app>.latest.log` symlink (temporary symlink + rename).
 fn point_latest(dir: &Path, app: &str, n: u32) -> io::Result<()> {
     let link = dir.join(format!("{app}.latest.log"));
-    let tmp = dir.join(format!(".{app}.latest.log.tmp.{}", std::process::id()));
+    let tmp = dir.join(format!(".{app}.latest.log.tmp.{}.{n}", std::process::id()));
     let _ = fs::remove_file(&tmp);
     std::os::unix::fs::symlink(format!("{app}.{n}.log"), &tmp)?;
     fs::rename(&tmp, &link)

@@ -1,9 +1,11 @@
 //! Supervised solver processes.
 //!
 //! [`supervise`] runs one program (an OpenFOAM application, `mpirun`, or anything else) in its
-//! own process group with an explicit environment, writes its stdout+stderr to a numbered log
-//! (`<log_dir>/<app>.N.log`, newest also reachable as `<app>.latest.log`), scans that output line
-//! by line for progress and failure signatures, and stops the whole group on cancellation:
+//! own process group with an explicit environment, sends its stdout+stderr straight into a
+//! numbered log (`<log_dir>/<app>.N.log`, newest also reachable as `<app>.latest.log`), follows
+//! that file line by line for progress and failure signatures (batched reads every [`POLL`], so
+//! the solver's own writes cost what they cost under a shell redirection), and stops the whole
+//! group on cancellation:
 //! SIGUSR1 (OpenFOAM's `stopAtWriteNowSignal 10`: write the current time and stop), then SIGTERM
 //! after a grace period, then SIGKILL. Dropping the supervising future kills the group too.
 
@@ -20,7 +22,7 @@ pub use scan::{Failure, LineEvent, Scanner};
 
 use std::fmt;
 use std::fs::File;
-use std::io::{self, Read, Write};
+use std::io::{self, Read};
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{ExitStatus, Stdio};
@@ -88,6 +90,13 @@ impl Job {
     pub fn openfoam_env(self) -> Self {
         self.env("WM_PROJECT_DIR", "/usr/share/openfoam")
             .env("PATH", "/usr/local/bin:/usr/bin:/bin")
+    }
+
+    /// Log name stem (default: the program's file name), e.g. `pimpleFoam.aoa4` for one of
+    /// several concurrent cases of a stage.
+    pub fn log_name(mut self, name: &str) -> Self {
+        self.app = name.to_string();
+        self
     }
 
     pub fn end_time(mut self, t: f64) -> Self {
@@ -249,16 +258,23 @@ struct ScanSummary {
     io_error: Option<io::Error>,
 }
 
-/// Copy the child's output to the log and classify each complete line.
+/// How often the scanner looks for new log text. The solver writes straight into its log file
+/// (as with a shell redirection, so its writes cost exactly what they cost without us) and the
+/// scanner reads what was appended in batches: 20 cheap wake-ups a second, whatever the
+/// output rate, and failures are seen within this delay.
+pub const POLL: Duration = Duration::from_millis(50);
+
+/// Follow the log file as the child appends to it and classify each complete line. Stops after
+/// a final read once `stop` fires or is dropped (the child and its group are gone).
 fn scan_loop(
-    mut reader: io::PipeReader,
-    mut log: File,
+    mut reader: File,
+    stop: std::sync::mpsc::Receiver<()>,
     scanner: Scanner,
     live: Arc<Live>,
     failures: mpsc::UnboundedSender<Failure>,
 ) -> ScanSummary {
     let mut summary = ScanSummary::default();
-    let mut buf = vec![0u8; 64 * 1024];
+    let mut buf = vec![0u8; 256 * 1024];
     let mut partial: Vec<u8> = Vec::new();
     let handle = |line: &[u8], summary: &mut ScanSummary| {
         let line = line.strip_suffix(b"\r").unwrap_or(line);
@@ -277,36 +293,47 @@ fn scan_loop(
         }
     };
     loop {
-        let n = match reader.read(&mut buf) {
-            Ok(0) => break,
-            Ok(n) => n,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => {
-                summary.io_error = Some(e);
+        // Decide before draining, so the last drain happens after the child is gone.
+        let last = !matches!(stop.try_recv(), Err(std::sync::mpsc::TryRecvError::Empty));
+        loop {
+            let n = match reader.read(&mut buf) {
+                Ok(0) => break,
+                Ok(n) => n,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(e) => {
+                    summary.io_error = Some(e);
+                    return summary;
+                }
+            };
+            let mut rest = &buf[..n];
+            while let Some(i) = rest.iter().position(|&b| b == b'\n') {
+                if partial.is_empty() {
+                    handle(&rest[..i], &mut summary);
+                } else {
+                    partial.extend_from_slice(&rest[..i]);
+                    let line = std::mem::take(&mut partial);
+                    handle(&line, &mut summary);
+                }
+                rest = &rest[i + 1..];
+            }
+            partial.extend_from_slice(rest);
+        }
+        if last {
+            break;
+        }
+        match stop.recv_timeout(POLL) {
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+            _ => {
+                // Stop requested: one more drain, then finish.
+                let _ = reader.read_to_end(&mut partial);
                 break;
             }
-        };
-        let chunk = &buf[..n];
-        if let Err(e) = log.write_all(chunk)
-            && summary.io_error.is_none()
-        {
-            summary.io_error = Some(e);
         }
-        let mut rest = chunk;
-        while let Some(i) = rest.iter().position(|&b| b == b'\n') {
-            if partial.is_empty() {
-                handle(&rest[..i], &mut summary);
-            } else {
-                partial.extend_from_slice(&rest[..i]);
-                let line = std::mem::take(&mut partial);
-                handle(&line, &mut summary);
-            }
-            rest = &rest[i + 1..];
-        }
-        partial.extend_from_slice(rest);
     }
-    if !partial.is_empty() {
-        handle(&partial, &mut summary);
+    for line in partial.split(|&b| b == b'\n') {
+        if !line.is_empty() {
+            handle(line, &mut summary);
+        }
     }
     summary
 }
@@ -338,20 +365,25 @@ pub async fn supervise(
         cwd: job.cwd.clone(),
         source,
     };
-    let (reader, writer) = io::pipe().map_err(spawn_err)?;
-    let writer2 = writer.try_clone().map_err(spawn_err)?;
+    // stdout and stderr share the log file's open description (one offset, like `> log 2>&1`).
+    let log_err = |source| RunError::Log {
+        path: log_path.clone(),
+        source,
+    };
+    let out = log_file.try_clone().map_err(log_err)?;
+    let reader = File::open(&log_path).map_err(log_err)?;
     let mut cmd = tokio::process::Command::new(&job.program);
     cmd.args(&job.args)
         .env_clear()
         .envs(job.env.iter().map(|(k, v)| (k, v)))
         .current_dir(&job.cwd)
         .stdin(Stdio::null())
-        .stdout(Stdio::from(writer))
-        .stderr(Stdio::from(writer2))
+        .stdout(Stdio::from(out))
+        .stderr(Stdio::from(log_file))
         .process_group(0)
         .kill_on_drop(true);
     let spawned = cmd.spawn();
-    drop(cmd); // closes the parent's copies of the pipe's write end
+    drop(cmd); // closes the parent's copies of the log's write descriptors
     let mut child = spawned.map_err(spawn_err)?;
     let pid = child.id().map_or(0, |p| p as libc::pid_t);
     let mut guard = GroupGuard {
@@ -362,13 +394,14 @@ pub async fn supervise(
     let live = Arc::new(Live::default());
     let (fail_tx, mut fail_rx) = mpsc::unbounded_channel();
     let (done_tx, done_rx) = oneshot::channel();
+    let (stop_tx, stop_rx) = std::sync::mpsc::channel::<()>();
     let scanner = Scanner {
         courant_limit: sup.courant_limit,
     };
     {
         let live = live.clone();
         std::thread::spawn(move || {
-            let s = scan_loop(reader, log_file, scanner, live, fail_tx);
+            let s = scan_loop(reader, stop_rx, scanner, live, fail_tx);
             let _ = done_tx.send(s);
         });
     }
@@ -422,9 +455,10 @@ pub async fn supervise(
         }
     };
     // The leader is gone; kill anything it left behind in its group, then let the scanner
-    // drain the pipe (every writer is dead now, so it reaches end of file).
+    // read the rest of the log.
     signal_group(pid, libc::SIGKILL);
     guard.armed = false;
+    let _ = stop_tx.send(());
     tracker.finish();
     let summary = tokio::time::timeout(Duration::from_secs(5), done_rx)
         .await
