@@ -75,7 +75,11 @@ mod tests {
     use super::*;
 
     fn paper() -> MorphSchedule {
-        MorphSchedule { span0: 1.5, span1: 2.0, duration: 0.8 }
+        MorphSchedule {
+            span0: 1.5,
+            span1: 2.0,
+            duration: 0.8,
+        }
     }
 
     #[test]

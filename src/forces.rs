@@ -1,1 +1,0 @@
-//! forces (under construction)

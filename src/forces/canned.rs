@@ -1,0 +1,1 @@
+//! Canned aero backend (under construction).

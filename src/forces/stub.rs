@@ -1,0 +1,1 @@
+//! Synthetic aero backend (under construction).
