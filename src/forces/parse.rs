@@ -208,139 +208,225 @@ const SEP: [bool; 256] = {
     t
 };
 
-/// Resolved plan: for each output column, the input columns (indices after time) to sum.
+/// Resolved plan: for each output column, the input columns (indices after time) to sum,
+/// and which fields (0 = time) are converted.
 #[derive(Debug, Clone)]
 struct Plan {
     sums: Vec<Vec<usize>>,
+    /// `needed[f]`: field f is converted to f64; the others are only checked to look numeric.
+    needed: Vec<bool>,
+}
+
+/// Per-file parsing state, fed one line at a time.
+struct State<'a, F> {
+    path: &'a Path,
+    request: &'a Request,
+    stem: String,
+    sink: F,
+    kind_from_title: Option<FileKind>,
+    header: Option<Header>,
+    plan: Option<Plan>,
+    meta: Vec<(String, String)>,
+    summary: FileSummary,
+    vals: Vec<f64>,
+    out: Vec<f64>,
+    line_no: usize,
+    prev_t: f64,
+    first_comment: bool,
+    data_seen: bool,
+}
+
+impl<F: FnMut(f64, &[f64])> State<'_, F> {
+    /// Handle one line (with its `\n` unless `complete` is false). Returns false to stop.
+    fn line(&mut self, raw: &[u8], complete: bool) -> Result<bool, ForceError> {
+        self.line_no += 1;
+        let mut end = raw.len();
+        while end > 0 && matches!(raw[end - 1], b'\n' | b'\r') {
+            end -= 1;
+        }
+        let line = &raw[..end];
+        let Some(start) = line.iter().position(|&b| !SEP[b as usize]) else {
+            return Ok(true); // blank line
+        };
+        if line[start] == b'#' {
+            self.comment(line, start)?;
+            return Ok(true);
+        }
+        self.first_comment = false;
+        let (Some(h), Some(p)) = (&self.header, &self.plan) else {
+            return Err(ForceError::MissingHeader {
+                path: self.path.to_path_buf(),
+                line: self.line_no,
+            });
+        };
+        if !complete {
+            self.summary.warnings.push(Warning {
+                path: self.path.to_path_buf(),
+                line: Some(self.line_no),
+                message: "last line has no newline (run killed while writing?); dropped".into(),
+            });
+            return Ok(false);
+        }
+        self.data_seen = true;
+        let t = parse_row(line, start, &mut self.vals, h, p, self.path, self.line_no)?;
+        if t == self.prev_t {
+            self.summary.repeated_time_rows += 1;
+            return Ok(true);
+        }
+        if t < self.prev_t {
+            return Err(ForceError::TimeBackwards {
+                path: self.path.to_path_buf(),
+                line: self.line_no,
+                time: t,
+                previous: self.prev_t,
+            });
+        }
+        self.prev_t = t;
+        self.out.clear();
+        for s in &p.sums {
+            // Total of the parts: F = F_p + F_v (+ F_porous) when no total column exists.
+            let v = match s.as_slice() {
+                [i] => self.vals[*i],
+                _ => s.iter().map(|&i| self.vals[i]).sum(),
+            };
+            self.out.push(v);
+        }
+        (self.sink)(t, &self.out);
+        self.summary.rows += 1;
+        Ok(true)
+    }
+
+    fn comment(&mut self, line: &[u8], start: usize) -> Result<(), ForceError> {
+        let text = String::from_utf8_lossy(&line[start + 1..]);
+        let text = text.trim();
+        if let Some(rest) = strip_time_word(text) {
+            let kind = self
+                .kind_from_title
+                .unwrap_or_else(|| kind_from_name(&self.stem));
+            let col0 = line
+                .windows(4)
+                .position(|w| w == b"Time")
+                .map_or(0, |p| p + 4);
+            let h = parse_header(
+                rest,
+                kind,
+                &self.stem,
+                self.path,
+                self.line_no,
+                col0,
+                &self.meta,
+            )?;
+            if let Some(old) = &self.header {
+                if old.columns == h.columns {
+                    self.first_comment = false;
+                    return Ok(());
+                }
+                if self.data_seen {
+                    return Err(ForceError::HeaderChanged {
+                        path: self.path.to_path_buf(),
+                        line: self.line_no,
+                        first_line: old.line,
+                    });
+                }
+            }
+            self.plan = Some(resolve(&h, self.request, self.path)?);
+            self.vals.clear();
+            self.vals.resize(h.columns.len(), 0.0);
+            self.header = Some(h);
+        } else if self.header.is_none() {
+            if self.first_comment && !text.contains(':') {
+                self.kind_from_title = kind_from_title_text(text);
+            } else if let Some((k, v)) = text.split_once(':') {
+                self.meta.push((k.trim().to_string(), v.trim().to_string()));
+            }
+        }
+        self.first_comment = false;
+        Ok(())
+    }
 }
 
 /// Parse one file from `reader`, calling `sink(time, outputs)` for every data row, where
 /// `outputs` follows [`Request::output_names`]. `path` is used for messages and for the file
 /// kind when the title line is missing (`moment*.dat`, `coefficient*.dat`, `forceCoeffs*.dat`).
+///
+/// Lines are taken straight from the reader's buffer (a line that straddles two buffer
+/// fills is copied once), so memory is the reader's buffer plus the longest line. Fields the
+/// request does not need are checked to look like finite numbers (digits, sign, point,
+/// exponent; `nan`/`inf` rejected) but not converted.
 pub fn parse_reader<R, F>(
     mut reader: R,
     path: &Path,
     request: &Request,
-    mut sink: F,
+    sink: F,
 ) -> Result<FileSummary, ForceError>
 where
     R: BufRead,
     F: FnMut(f64, &[f64]),
 {
-    let stem = path
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let mut kind_from_title: Option<FileKind> = None;
-    let mut header: Option<Header> = None;
-    let mut plan: Option<Plan> = None;
-    let mut meta: Vec<(String, String)> = Vec::new();
-    let mut summary = FileSummary {
+    let mut st = State {
+        path,
+        request,
+        stem: path
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        sink,
+        kind_from_title: None,
         header: None,
-        rows: 0,
-        repeated_time_rows: 0,
-        warnings: Vec::new(),
+        plan: None,
+        meta: Vec::new(),
+        summary: FileSummary {
+            header: None,
+            rows: 0,
+            repeated_time_rows: 0,
+            warnings: Vec::new(),
+        },
+        vals: Vec::new(),
+        out: Vec::new(),
+        line_no: 0,
+        prev_t: f64::NEG_INFINITY,
+        first_comment: true,
+        data_seen: false,
     };
-    let mut buf: Vec<u8> = Vec::with_capacity(1024);
-    let mut vals: Vec<f64> = Vec::new();
-    let mut out: Vec<f64> = Vec::new();
-    let mut line_no = 0usize;
-    let mut prev_t = f64::NEG_INFINITY;
-    let mut first_comment = true;
-    let mut data_seen = false;
-
-    loop {
-        buf.clear();
-        let n = reader
-            .read_until(b'\n', &mut buf)
-            .map_err(|e| ForceError::io(path, e))?;
-        if n == 0 {
+    let mut carry: Vec<u8> = Vec::new();
+    'read: loop {
+        let chunk = reader.fill_buf().map_err(|e| ForceError::io(path, e))?;
+        if chunk.is_empty() {
+            if !carry.is_empty() {
+                st.line(&carry, false)?;
+            }
             break;
         }
-        line_no += 1;
-        let complete = buf.last() == Some(&b'\n');
-        let mut end = buf.len();
-        while end > 0 && matches!(buf[end - 1], b'\n' | b'\r') {
-            end -= 1;
-        }
-        let line = &buf[..end];
-        let Some(start) = line.iter().position(|&b| !SEP[b as usize]) else {
-            continue; // blank line
-        };
-        if line[start] == b'#' {
-            let text = String::from_utf8_lossy(&line[start + 1..]);
-            let text = text.trim();
-            if let Some(rest) = strip_time_word(text) {
-                let kind = kind_from_title.unwrap_or_else(|| kind_from_name(&stem));
-                let col0 = line
-                    .windows(4)
-                    .position(|w| w == b"Time")
-                    .map_or(0, |p| p + 4);
-                let h = parse_header(rest, kind, &stem, path, line_no, col0, &meta)?;
-                if let Some(old) = &header {
-                    if old.columns != h.columns {
-                        if data_seen {
-                            return Err(ForceError::HeaderChanged {
-                                path: path.to_path_buf(),
-                                line: line_no,
-                                first_line: old.line,
-                            });
-                        }
-                    } else {
-                        continue;
+        let len = chunk.len();
+        let mut pos = 0;
+        if !carry.is_empty() {
+            match memchr::memchr(b'\n', chunk) {
+                Some(k) => {
+                    carry.extend_from_slice(&chunk[..=k]);
+                    pos = k + 1;
+                    let go = st.line(&carry, true)?;
+                    carry.clear();
+                    if !go {
+                        break 'read;
                     }
                 }
-                plan = Some(resolve(&h, request, path)?);
-                vals.resize(h.columns.len(), 0.0);
-                header = Some(h);
-            } else if header.is_none() {
-                if first_comment && !text.contains(':') {
-                    kind_from_title = kind_from_title_text(text);
-                } else if let Some((k, v)) = text.split_once(':') {
-                    meta.push((k.trim().to_string(), v.trim().to_string()));
+                None => {
+                    carry.extend_from_slice(chunk);
+                    reader.consume(len);
+                    continue;
                 }
             }
-            first_comment = false;
-            continue;
         }
-        first_comment = false;
-        let (Some(h), Some(p)) = (&header, &plan) else {
-            return Err(ForceError::MissingHeader {
-                path: path.to_path_buf(),
-                line: line_no,
-            });
-        };
-        if !complete {
-            summary.warnings.push(Warning {
-                path: path.to_path_buf(),
-                line: Some(line_no),
-                message: "last line has no newline (run killed while writing?); dropped".into(),
-            });
-            break;
+        while let Some(k) = memchr::memchr(b'\n', &chunk[pos..]) {
+            if !st.line(&chunk[pos..pos + k + 1], true)? {
+                break 'read;
+            }
+            pos += k + 1;
         }
-        data_seen = true;
-        let t = parse_row(line, start, &mut vals, h, path, line_no)?;
-        if t == prev_t {
-            summary.repeated_time_rows += 1;
-            continue;
-        }
-        if t < prev_t {
-            return Err(ForceError::TimeBackwards {
-                path: path.to_path_buf(),
-                line: line_no,
-                time: t,
-                previous: prev_t,
-            });
-        }
-        prev_t = t;
-        out.clear();
-        for s in &p.sums {
-            // Total of the parts: F = F_p + F_v (+ F_porous) when no total column exists.
-            out.push(s.iter().map(|&i| vals[i]).sum());
-        }
-        sink(t, &out);
-        summary.rows += 1;
+        carry.extend_from_slice(&chunk[pos..]);
+        reader.consume(len);
     }
+    let mut summary = st.summary;
     if summary.repeated_time_rows > 0 {
         summary.warnings.push(Warning {
             path: path.to_path_buf(),
@@ -351,7 +437,7 @@ where
             ),
         });
     }
-    summary.header = header;
+    summary.header = st.header;
     Ok(summary)
 }
 
@@ -388,12 +474,29 @@ fn kind_from_name(stem: &str) -> FileKind {
     }
 }
 
+/// Bytes that may appear in a number OpenFOAM writes: digits, sign, point, exponent.
+const NUMCHAR: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut c = b'0';
+    while c <= b'9' {
+        t[c as usize] = true;
+        c += 1;
+    }
+    t[b'+' as usize] = true;
+    t[b'-' as usize] = true;
+    t[b'.' as usize] = true;
+    t[b'e' as usize] = true;
+    t[b'E' as usize] = true;
+    t
+};
+
 /// Split one data row into `vals` (time returned separately). Hot path: no allocation.
 fn parse_row(
     line: &[u8],
     start: usize,
     vals: &mut [f64],
     h: &Header,
+    plan: &Plan,
     path: &Path,
     line_no: usize,
 ) -> Result<f64, ForceError> {
@@ -416,6 +519,13 @@ fn parse_row(
             field += 1;
             continue; // count the rest for the error
         }
+        if !plan.needed[field] {
+            // Unused column: numeric-looking with a digit is enough.
+            if tok.iter().all(|&c| NUMCHAR[c as usize]) && tok.iter().any(u8::is_ascii_digit) {
+                field += 1;
+                continue;
+            }
+        }
         let v: f64 = match fast_float2::parse(tok) {
             Ok(v) => v,
             Err(_) => {
@@ -431,6 +541,17 @@ fn parse_row(
         };
         if !v.is_finite() {
             return Err(ForceError::NonFinite {
+                path: path.to_path_buf(),
+                line: line_no,
+                column: s + 1,
+                field,
+                name: field_name(h, field),
+                found: String::from_utf8_lossy(tok).into_owned(),
+            });
+        }
+        if !plan.needed[field] {
+            // Looked odd but parsed (e.g. `1e5` is fine, `1.2.3` is not reached here).
+            return Err(ForceError::BadNumber {
                 path: path.to_path_buf(),
                 line: line_no,
                 column: s + 1,
@@ -749,7 +870,14 @@ fn resolve(h: &Header, req: &Request, path: &Path) -> Result<Plan, ForceError> {
             }
         }
     }
-    Ok(Plan { sums })
+    let mut needed = vec![false; h.columns.len() + 1];
+    needed[0] = true;
+    for s in &sums {
+        for &i in s {
+            needed[i + 1] = true;
+        }
+    }
+    Ok(Plan { sums, needed })
 }
 
 #[cfg(test)]
@@ -794,5 +922,83 @@ mod tests {
     fn unbalanced_header_is_a_located_error() {
         let e = run("# Time (total_x total_y\n", "force.dat", &Request::force()).unwrap_err();
         assert!(matches!(e, ForceError::BadHeader { line: 1, .. }), "{e}");
+    }
+
+    const V1912: &str = "# Force\n# CofR : (0 0 0)\n#\n# Time\t(total_x total_y total_z)\t(pressure_x pressure_y pressure_z)\t(viscous_x viscous_y viscous_z)\n0.001\t(1 2 3)\t(0.5 1 1.5)\t(0.5 1 1.5)\n0.002\t(4 5 6)\t(2 2.5 3)\t(2 2.5 3)\n";
+
+    #[test]
+    fn tiny_buffers_give_the_same_rows() {
+        // Lines straddling buffer refills take the copy path; CRLF is accepted.
+        let crlf = V1912.replace('\n', "\r\n");
+        for cap in [1, 2, 7, 64, 4096] {
+            for text in [V1912, crlf.as_str()] {
+                let mut rows = Vec::new();
+                let r = std::io::BufReader::with_capacity(cap, text.as_bytes());
+                let s = parse_reader(r, Path::new("force.dat"), &Request::force(), |t, v| {
+                    rows.push((t, v.to_vec()))
+                })
+                .unwrap();
+                assert!(s.warnings.is_empty());
+                assert_eq!(
+                    rows,
+                    vec![(0.001, vec![1.0, 2.0, 3.0]), (0.002, vec![4.0, 5.0, 6.0])],
+                    "cap {cap}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn located_errors_for_bad_rows() {
+        let req = Request::force();
+        // Garbage in a column that is not kept is still an error.
+        let t = V1912.replace("(2 2.5 3)", "(2 x 3)");
+        let e = run(&t, "force.dat", &req).unwrap_err();
+        assert!(
+            matches!(&e, ForceError::BadNumber { line: 6, field: 5, name, .. } if name == "force_pressure_y"),
+            "{e}"
+        );
+        let t = V1912.replace("(4 5 6)", "(4 5)");
+        let e = run(&t, "force.dat", &req).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ForceError::FieldCount {
+                    line: 6,
+                    expected: 10,
+                    found: 9,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = run("0.1 1 2 3\n", "force.dat", &req).unwrap_err();
+        assert!(
+            matches!(e, ForceError::MissingHeader { line: 1, .. }),
+            "{e}"
+        );
+        let t = V1912.replace("0.002", "0.0005");
+        let e = run(&t, "force.dat", &req).unwrap_err();
+        assert!(
+            matches!(e, ForceError::TimeBackwards { line: 6, .. }),
+            "{e}"
+        );
+        let t = V1912.replace("(0.5 1 1.5)", "(0.5 inf 1.5)");
+        let e = run(&t, "force.dat", &req).unwrap_err();
+        assert!(matches!(e, ForceError::NonFinite { line: 5, .. }), "{e}");
+    }
+
+    #[test]
+    fn moment_request_on_a_force_file_names_the_columns() {
+        let req = Request {
+            moment: true,
+            ..Default::default()
+        };
+        let e = run(V1912, "force.dat", &req).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains("force.dat:4:") && m.contains("force_total_x"),
+            "{m}"
+        );
     }
 }
