@@ -37,6 +37,20 @@ fn vm_rss_kb() -> Option<u64> {
         .ok()
 }
 
+/// Process CPU time, s (the machine is shared: wall time alone mixes in other load).
+fn cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes into the timespec we own.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 /// Reset the peak-RSS counter (Linux: writing 5 to clear_refs).
 fn reset_hwm() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
@@ -83,7 +97,8 @@ fn generate(path: &Path, min_bytes: u64, plain: bool) -> std::io::Result<u64> {
     let mut i: u64 = 0;
     while written < min_bytes {
         i += 1;
-        let t = i as f64 * 1e-5;
+        // Time names as OpenFOAM writes them (shortest text of i·1e-5).
+        let t = i as f64 / 1e5;
         line.clear();
         let _ = std::fmt::Write::write_fmt(&mut line, format_args!("{:<16}", format!("{t}")));
         let p = [10.0 + rnd(), 0.1 * (rnd() - 0.5), 55.0 + 5.0 * rnd()];
@@ -152,28 +167,23 @@ fn main() {
     }
     let bytes = std::fs::metadata(&path).expect("stat").len() as f64;
     let baseline = vm_rss_kb().unwrap_or(0);
-    println!(
-        "file {} : {:.1} MB ({})",
-        path.display(),
-        bytes / 1e6,
-        if plain {
-            "plain v2206"
-        } else {
-            "parenthesised v1912"
-        }
-    );
+    println!("file {} : {:.1} MB", path.display(), bytes / 1e6);
     for run in 0..2 {
         reset_hwm();
+        let c0 = cpu_s();
         let t0 = Instant::now();
         let h =
             stitch::stitch_files(&[(0.0, None, path.clone())], &Request::force()).expect("parse");
         let dt = t0.elapsed().as_secs_f64();
+        let dc = cpu_s() - c0;
         let hwm = vm_hwm_kb().unwrap_or(0);
         println!(
-            "kept (Fx Fy Fz), run {run}: {} rows in {:.3} s = {:.0} MB/s; peak RSS {:.1} MB (baseline {:.1} MB; kept data {:.1} MB)",
+            "kept (Fx Fy Fz), run {run}: {} rows in {:.3} s wall = {:.0} MB/s, {:.3} s CPU = {:.0} MB/s; peak RSS {:.1} MB (baseline {:.1} MB; kept data {:.1} MB)",
             h.len(),
             dt,
             bytes / 1e6 / dt,
+            dc,
+            bytes / 1e6 / dc,
             hwm as f64 / 1024.0,
             baseline as f64 / 1024.0,
             (h.time.capacity() + h.values.capacity()) as f64 * 8.0 / 1e6
@@ -181,6 +191,7 @@ fn main() {
         drop(h);
     }
     reset_hwm();
+    let c0 = cpu_s();
     let t0 = Instant::now();
     let f = File::open(&path).expect("open");
     let mut sum = 0.0;
@@ -192,11 +203,14 @@ fn main() {
     )
     .expect("parse");
     let dt = t0.elapsed().as_secs_f64();
+    let dc = cpu_s() - c0;
     println!(
-        "streaming (nothing kept): {} rows in {:.3} s = {:.0} MB/s; peak RSS {:.1} MB; mean Fz {:.6}",
+        "streaming (nothing kept): {} rows in {:.3} s wall = {:.0} MB/s, {:.3} s CPU = {:.0} MB/s; peak RSS {:.1} MB; mean Fz {:.6}",
         s.rows,
         dt,
         bytes / 1e6 / dt,
+        dc,
+        bytes / 1e6 / dc,
         vm_hwm_kb().unwrap_or(0) as f64 / 1024.0,
         sum / s.rows as f64
     );

@@ -474,23 +474,128 @@ fn kind_from_name(stem: &str) -> FileKind {
     }
 }
 
-/// Bytes that may appear in a number OpenFOAM writes: digits, sign, point, exponent.
-const NUMCHAR: [bool; 256] = {
-    let mut t = [false; 256];
+/// Byte classes of data rows: separator, digit, other number byte (sign, point, exponent).
+const C_SEP: u8 = 1;
+const C_DIGIT: u8 = 2;
+const C_NUM: u8 = 4;
+const C_OTHER: u8 = 8;
+const CLASS: [u8; 256] = {
+    let mut t = [C_OTHER; 256];
+    let mut k = 0;
+    while k < 256 {
+        if SEP[k] {
+            t[k] = C_SEP;
+        }
+        k += 1;
+    }
     let mut c = b'0';
     while c <= b'9' {
-        t[c as usize] = true;
+        t[c as usize] = C_DIGIT;
         c += 1;
     }
-    t[b'+' as usize] = true;
-    t[b'-' as usize] = true;
-    t[b'.' as usize] = true;
-    t[b'e' as usize] = true;
-    t[b'E' as usize] = true;
+    t[b'+' as usize] = C_NUM;
+    t[b'-' as usize] = C_NUM;
+    t[b'.' as usize] = C_NUM;
+    t[b'e' as usize] = C_NUM;
+    t[b'E' as usize] = C_NUM;
     t
 };
 
-/// Split one data row into `vals` (time returned separately). Hot path: no allocation.
+/// Exact powers of ten 10^0 … 10^22 (all representable in binary64).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Clinger's fast path: a decimal m·10^e with m ≤ 2^53 and |e| ≤ 22 is correctly rounded by
+/// one multiplication or division of exact binary64 values. Parses `[+-]d*[.d*][(e|E)[+-]d+]`
+/// from `b[*pos..]`, advancing `pos`; `None` (pos unspecified) when the text is outside the
+/// fast path, for the caller to fall back on a full parser.
+#[inline]
+fn parse_fast(b: &[u8], pos: &mut usize) -> Option<f64> {
+    let n = b.len();
+    let mut p = *pos;
+    let neg = match b.get(p) {
+        Some(b'-') => {
+            p += 1;
+            true
+        }
+        Some(b'+') => {
+            p += 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mant: u64 = 0;
+    let mut nd = 0u32;
+    while p < n && b[p].is_ascii_digit() {
+        mant = mant.wrapping_mul(10).wrapping_add(u64::from(b[p] - b'0'));
+        nd += 1;
+        p += 1;
+    }
+    let mut frac = 0i32;
+    if p < n && b[p] == b'.' {
+        p += 1;
+        while p < n && b[p].is_ascii_digit() {
+            mant = mant.wrapping_mul(10).wrapping_add(u64::from(b[p] - b'0'));
+            nd += 1;
+            frac += 1;
+            p += 1;
+        }
+    }
+    if nd == 0 || nd > 19 {
+        return None;
+    }
+    let mut e10 = 0i32;
+    if p < n && (b[p] | 0x20) == b'e' {
+        p += 1;
+        let eneg = match b.get(p) {
+            Some(b'-') => {
+                p += 1;
+                true
+            }
+            Some(b'+') => {
+                p += 1;
+                false
+            }
+            _ => false,
+        };
+        let st = p;
+        while p < n && b[p].is_ascii_digit() && p - st < 5 {
+            e10 = e10 * 10 + i32::from(b[p] - b'0');
+            p += 1;
+        }
+        if p == st {
+            return None;
+        }
+        if eneg {
+            e10 = -e10;
+        }
+    }
+    if p < n && CLASS[b[p] as usize] != C_SEP {
+        return None; // token continues: not a plain number
+    }
+    let e = e10 - frac;
+    if mant > (1u64 << 53) {
+        return None;
+    }
+    // value = m·10^e, one correctly rounded operation.
+    let m = mant as f64;
+    let v = if mant == 0 {
+        0.0
+    } else if (0..=22).contains(&e) {
+        m * POW10[e as usize]
+    } else if (-22..0).contains(&e) {
+        m / POW10[(-e) as usize]
+    } else {
+        return None;
+    };
+    *pos = p;
+    Some(if neg { -v } else { v })
+}
+
+/// Split one data row into `vals` (time returned separately). Hot path: no allocation, one
+/// pass over the bytes.
 fn parse_row(
     line: &[u8],
     start: usize,
@@ -504,61 +609,79 @@ fn parse_row(
     let mut field = 0usize;
     let mut t = 0.0;
     let n = line.len();
-    while i < n {
-        let b = line[i];
-        if SEP[b as usize] {
+    let nf = vals.len() + 1;
+    loop {
+        while i < n && CLASS[line[i] as usize] == C_SEP {
             i += 1;
-            continue;
+        }
+        if i >= n {
+            break;
         }
         let s = i;
-        while i < n && !SEP[line[i] as usize] {
-            i += 1;
-        }
-        let tok = &line[s..i];
-        if field > vals.len() {
-            field += 1;
-            continue; // count the rest for the error
-        }
-        if !plan.needed[field] {
-            // Unused column: numeric-looking with a digit is enough.
-            if tok.iter().all(|&c| NUMCHAR[c as usize]) && tok.iter().any(u8::is_ascii_digit) {
+        if field < nf && plan.needed[field] {
+            if let Some(v) = parse_fast(line, &mut i) {
+                if field == 0 {
+                    t = v;
+                } else {
+                    vals[field - 1] = v;
+                }
+                field += 1;
+                continue;
+            }
+        } else {
+            let mut acc = 0u8;
+            while i < n {
+                let c = CLASS[line[i] as usize];
+                if c == C_SEP {
+                    break;
+                }
+                acc |= c;
+                i += 1;
+            }
+            if field >= nf || (acc & C_OTHER == 0 && acc & C_DIGIT != 0) {
+                // Unused column that looks numeric (or a surplus field, counted for the error).
                 field += 1;
                 continue;
             }
         }
-        let v: f64 = match fast_float2::parse(tok) {
-            Ok(v) => v,
-            Err(_) => {
-                return Err(ForceError::BadNumber {
-                    path: path.to_path_buf(),
+        // Slow path: the whole token through a full parser, for the value or the error.
+        i = s;
+        while i < n && CLASS[line[i] as usize] != C_SEP {
+            i += 1;
+        }
+        let tok = &line[s..i];
+        let err_at = |nonfinite: bool| {
+            let (path, name, found) = (
+                path.to_path_buf(),
+                field_name(h, field),
+                String::from_utf8_lossy(tok).into_owned(),
+            );
+            if nonfinite {
+                ForceError::NonFinite {
+                    path,
                     line: line_no,
                     column: s + 1,
                     field,
-                    name: field_name(h, field),
-                    found: String::from_utf8_lossy(tok).into_owned(),
-                });
+                    name,
+                    found,
+                }
+            } else {
+                ForceError::BadNumber {
+                    path,
+                    line: line_no,
+                    column: s + 1,
+                    field,
+                    name,
+                    found,
+                }
             }
         };
+        let v: f64 = fast_float2::parse(tok).map_err(|_| err_at(false))?;
         if !v.is_finite() {
-            return Err(ForceError::NonFinite {
-                path: path.to_path_buf(),
-                line: line_no,
-                column: s + 1,
-                field,
-                name: field_name(h, field),
-                found: String::from_utf8_lossy(tok).into_owned(),
-            });
+            return Err(err_at(true));
         }
         if !plan.needed[field] {
-            // Looked odd but parsed (e.g. `1e5` is fine, `1.2.3` is not reached here).
-            return Err(ForceError::BadNumber {
-                path: path.to_path_buf(),
-                line: line_no,
-                column: s + 1,
-                field,
-                name: field_name(h, field),
-                found: String::from_utf8_lossy(tok).into_owned(),
-            });
+            return Err(err_at(false));
         }
         if field == 0 {
             t = v;
@@ -567,13 +690,13 @@ fn parse_row(
         }
         field += 1;
     }
-    if field != vals.len() + 1 {
+    if field != nf {
         return Err(ForceError::FieldCount {
             path: path.to_path_buf(),
             line: line_no,
             header_line: h.line,
             columns: vals.len(),
-            expected: vals.len() + 1,
+            expected: nf,
             found: field,
         });
     }
@@ -1000,5 +1123,45 @@ mod tests {
             m.contains("force.dat:4:") && m.contains("force_total_x"),
             "{m}"
         );
+    }
+
+    #[test]
+    fn fast_path_is_correctly_rounded() {
+        // Against the standard library's correctly rounded parser, on OpenFOAM-style and
+        // arbitrary decimal texts (xorshift-generated).
+        let mut seed: u64 = 0x1234_5678_9abc_def1;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut checked = 0;
+        for k in 0..200_000 {
+            let r = next();
+            let digits = 1 + (r % 17) as usize;
+            let mant: String = (0..digits)
+                .map(|j| char::from(b'0' + ((r >> (j * 3)) % 10) as u8))
+                .collect();
+            let exp = (next() % 60) as i32 - 30;
+            let sign = if k % 2 == 0 { "-" } else { "" };
+            let text = match k % 3 {
+                0 => format!("{sign}{}.{}e{:+03}", &mant[..1], &mant[1..], exp),
+                1 => format!("{sign}{mant}"),
+                _ => format!("{sign}0.{mant}E{exp}"),
+            };
+            let mut pos = 0;
+            if let Some(v) = parse_fast(text.as_bytes(), &mut pos) {
+                let want: f64 = text.parse().unwrap();
+                assert_eq!(v.to_bits(), want.to_bits(), "{text}");
+                assert_eq!(pos, text.len());
+                checked += 1;
+            }
+        }
+        assert!(checked > 100_000, "fast path taken only {checked} times");
+        for bad in ["", "-", ".", "e5", "1e", "1e+", "nan", "1.5x", "inf"] {
+            let mut pos = 0;
+            assert!(parse_fast(bad.as_bytes(), &mut pos).is_none(), "{bad}");
+        }
     }
 }
