@@ -74,6 +74,174 @@ pub struct Spec {
     /// p-k solver settings.
     #[serde(default)]
     pub flutter: FlutterSettingsSpec,
+    /// The CFD study of the morph (paper section 5); absent for analytical pipelines.
+    #[serde(default)]
+    pub cfd: Option<CfdSpec>,
+}
+
+/// The CFD study: the OpenFOAM wing, the morph, the flow, the mesh, the solver settings,
+/// and how the force histories become lift-curve slopes.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CfdSpec {
+    /// Where the force histories come from (`pipeline run --aero` overrides it).
+    pub backend: AeroBackend,
+    /// Recorded force files for the `canned` backend (default `openfoam_cases/<name>`,
+    /// relative to the spec file's directory's parent).
+    #[serde(default)]
+    pub recording: Option<PathBuf>,
+    /// The CFD wing.
+    pub wing: CfdWingSpec,
+    /// The span extension.
+    pub morph: CfdMorphSpec,
+    /// The free stream.
+    pub flow: FlowSpec,
+    /// The mesh.
+    #[serde(default)]
+    pub mesh: MeshSpec,
+    /// Solver settings.
+    pub solver: CfdSolverSpec,
+    /// MPI decomposition (default serial).
+    #[serde(default)]
+    pub parallel: Option<ParallelSpec>,
+    /// Force history → lift-curve slope.
+    #[serde(default)]
+    pub slopes: SlopesSpec,
+}
+
+/// Aerodynamic backends of the CFD stages.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum AeroBackend {
+    /// Run the real OpenFOAM chain.
+    Openfoam,
+    /// Replay recorded OpenFOAM force files.
+    Canned,
+    /// Synthesise a lifting-line history in OpenFOAM's format (CI).
+    Stub,
+}
+
+/// The CFD wing (NACA 4-digit section, straight planform by default).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CfdWingSpec {
+    /// NACA 4-digit designation, e.g. "0012".
+    pub naca: String,
+    /// Root chord, m.
+    pub chord: f64,
+    /// Initial semi-span S0, m.
+    pub semi_span: f64,
+    /// Angle of attack, degrees (the section is pitched about c/4).
+    pub alpha_deg: f64,
+    /// Tip-to-root chord ratio (default 1).
+    #[serde(default)]
+    pub taper: Option<f64>,
+    /// Leading-edge sweep, degrees (default 0).
+    #[serde(default)]
+    pub sweep_deg: Option<f64>,
+    /// Surface panels along the chord (per side) and along the span (defaults 60 and 30).
+    #[serde(default)]
+    pub chord_panels: Option<usize>,
+    /// Surface panels along the span.
+    #[serde(default)]
+    pub span_panels: Option<usize>,
+}
+
+/// The span extension of the CFD study.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CfdMorphSpec {
+    /// Semi-span at the end of the morph S1, m.
+    pub final_semi_span: f64,
+    /// Morph duration, s (tip at constant speed).
+    pub duration: f64,
+    /// Time simulated after the morph with the mesh held, s.
+    pub settle: f64,
+}
+
+/// The free stream.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FlowSpec {
+    /// Speed along +x, m/s.
+    pub speed: f64,
+    /// Density, kg/m³ (forces are reported with it).
+    pub density: f64,
+    /// Kinematic viscosity, m²/s (ν̃ at the far field is 5ν).
+    pub viscosity: f64,
+}
+
+/// Mesh presets and overrides.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// Starting point: `workstation` (~40k cells) or `smoke` (a few thousand cells).
+    #[serde(default)]
+    pub preset: MeshPreset,
+    /// Background cell size, m.
+    #[serde(default)]
+    pub cell_size: Option<f64>,
+    /// Surface refinement level.
+    #[serde(default)]
+    pub surface_level: Option<u32>,
+    /// Feature-edge refinement level.
+    #[serde(default)]
+    pub feature_level: Option<u32>,
+    /// Refinement level of the box around the wing.
+    #[serde(default)]
+    pub box_level: Option<u32>,
+    /// Boundary layers on wing and tip.
+    #[serde(default)]
+    pub layers: Option<u32>,
+}
+
+/// Mesh presets.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MeshPreset {
+    /// About 40k cells, the paper's case in about 10 minutes serial.
+    #[default]
+    Workstation,
+    /// A few thousand cells, for CI.
+    Smoke,
+}
+
+/// Solver settings of the CFD stages.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CfdSolverSpec {
+    /// SIMPLE iterations of the steady initialisation.
+    pub init_iterations: u32,
+    /// Fixed time step of morph and settle, s (must divide both durations).
+    pub time_step: f64,
+    /// Write interval, s (must divide the morph duration).
+    pub write_interval: f64,
+    /// Let the force function objects log into the solver log (default false).
+    #[serde(default)]
+    pub log_forces: bool,
+    /// Binary field output (default false: ASCII).
+    #[serde(default)]
+    pub binary: bool,
+}
+
+/// MPI decomposition.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ParallelSpec {
+    /// MPI ranks.
+    pub np: u32,
+}
+
+/// Force history → lift-curve slope.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SlopesSpec {
+    /// Centred moving-average window, s (default 0.02; 0 = none).
+    #[serde(default)]
+    pub window: Option<f64>,
+    /// Flutter evaluation interval, s (default: morph duration / 16).
+    #[serde(default)]
+    pub evaluate_every: Option<f64>,
 }
 
 /// Wing structure, one of several parametrisations.
@@ -799,6 +967,134 @@ impl Spec {
         }
         if self.flutter.threads == Some(0) {
             return Err(invalid("flutter.threads", "expected at least 1"));
+        }
+        if let Some(c) = &self.cfd {
+            if !matches!(self.wing, WingSpec::Telescopic(_)) {
+                return Err(invalid(
+                    "wing",
+                    "a pipeline with `cfd` needs a `telescopic` wing (its span follows the morph)",
+                ));
+            }
+            c.validate()?;
+        }
+        Ok(())
+    }
+}
+
+impl CfdSpec {
+    fn validate(&self) -> Result<(), Invalid> {
+        let w = &self.wing;
+        let naca_ok = w.naca.len() == 4 && w.naca.chars().all(|c| c.is_ascii_digit());
+        if !naca_ok {
+            return Err(invalid(
+                "cfd.wing.naca",
+                format!("expected 4 digits such as \"0012\", found {:?}", w.naca),
+            ));
+        }
+        positive("cfd.wing.chord", w.chord)?;
+        positive("cfd.wing.semi_span", w.semi_span)?;
+        if !(w.alpha_deg.is_finite() && w.alpha_deg.abs() < 20.0) {
+            return Err(invalid(
+                "cfd.wing.alpha_deg",
+                "expected an angle of attack between −20° and 20°",
+            ));
+        }
+        if let Some(t) = w.taper {
+            if !(t.is_finite() && t > 0.0 && t <= 1.0) {
+                return Err(invalid(
+                    "cfd.wing.taper",
+                    "expected a taper ratio 0 < λ ≤ 1",
+                ));
+            }
+        }
+        if let Some(s) = w.sweep_deg {
+            if !(s.is_finite() && s.abs() < 60.0) {
+                return Err(invalid(
+                    "cfd.wing.sweep_deg",
+                    "expected a sweep between −60° and 60°",
+                ));
+            }
+        }
+        for (f, v) in [
+            ("cfd.wing.chord_panels", w.chord_panels),
+            ("cfd.wing.span_panels", w.span_panels),
+        ] {
+            if let Some(n) = v {
+                if !(4..=2000).contains(&n) {
+                    return Err(invalid(f, "expected between 4 and 2000 panels"));
+                }
+            }
+        }
+        let m = &self.morph;
+        positive("cfd.morph.final_semi_span", m.final_semi_span)?;
+        if m.final_semi_span <= w.semi_span {
+            return Err(invalid(
+                "cfd.morph.final_semi_span",
+                "expected a final semi-span larger than `cfd.wing.semi_span`",
+            ));
+        }
+        positive("cfd.morph.duration", m.duration)?;
+        positive("cfd.morph.settle", m.settle)?;
+        positive("cfd.flow.speed", self.flow.speed)?;
+        positive("cfd.flow.density", self.flow.density)?;
+        positive("cfd.flow.viscosity", self.flow.viscosity)?;
+        if let Some(c) = self.mesh.cell_size {
+            positive("cfd.mesh.cell_size", c)?;
+        }
+        for (f, v) in [
+            ("cfd.mesh.surface_level", self.mesh.surface_level),
+            ("cfd.mesh.feature_level", self.mesh.feature_level),
+            ("cfd.mesh.box_level", self.mesh.box_level),
+            ("cfd.mesh.layers", self.mesh.layers),
+        ] {
+            if v.is_some_and(|v| v > 8) {
+                return Err(invalid(f, "expected at most 8"));
+            }
+        }
+        if self.solver.init_iterations == 0 {
+            return Err(invalid("cfd.solver.init_iterations", "expected at least 1"));
+        }
+        positive("cfd.solver.time_step", self.solver.time_step)?;
+        positive("cfd.solver.write_interval", self.solver.write_interval)?;
+        let divides = |step: f64, total: f64| {
+            let n = (total / step).round();
+            n >= 1.0 && (n * step - total).abs() <= 1e-9 * total.max(step)
+        };
+        if !divides(self.solver.time_step, m.duration) {
+            return Err(invalid(
+                "cfd.solver.time_step",
+                "expected a time step that divides `cfd.morph.duration` (the morph must end exactly)",
+            ));
+        }
+        if !divides(self.solver.time_step, m.settle) {
+            return Err(invalid(
+                "cfd.solver.time_step",
+                "expected a time step that divides `cfd.morph.settle`",
+            ));
+        }
+        if !divides(self.solver.write_interval, m.duration)
+            || !divides(self.solver.time_step, self.solver.write_interval)
+        {
+            return Err(invalid(
+                "cfd.solver.write_interval",
+                "expected a multiple of `time_step` that divides `cfd.morph.duration`",
+            ));
+        }
+        if let Some(p) = &self.parallel {
+            if !(1..=4096).contains(&p.np) {
+                return Err(invalid(
+                    "cfd.parallel.np",
+                    "expected between 1 and 4096 ranks",
+                ));
+            }
+        }
+        if let Some(wdw) = self.slopes.window {
+            if !(wdw.is_finite() && wdw >= 0.0) {
+                return Err(invalid("cfd.slopes.window", "expected a window ≥ 0 s"));
+            }
+        }
+        if let Some(e) = self.slopes.evaluate_every {
+            positive("cfd.slopes.evaluate_every", e)?;
         }
         Ok(())
     }

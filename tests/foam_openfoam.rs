@@ -23,8 +23,14 @@ fn installation() -> Option<Installation> {
 
 fn run(inst: &Installation, c: &FoamCommand) -> String {
     let t = Instant::now();
-    let out = Command::new(&c.app)
-        .args(&c.args)
+    let (program, args) = pipeline::runner::mpi::mpi_command(
+        c.ranks as usize,
+        &c.app,
+        &c.args,
+        pipeline::runner::mpi::running_as_root(),
+    );
+    let out = Command::new(&program)
+        .args(&args)
         .current_dir(&c.cwd)
         .envs(inst.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))
         .output()
@@ -126,6 +132,7 @@ fn smoke_case_meshes_and_runs() {
             app: "foamFormatConvert".into(),
             args: vec!["-constant".into()],
             cwd: bin.clone(),
+            ranks: 1,
         },
     );
     let faces = std::fs::read(bin.join("constant/polyMesh/faces")).unwrap();
@@ -221,6 +228,7 @@ fn smoke_case_meshes_and_runs() {
             app: "setExprBoundaryFields".into(),
             args: vec!["-time".into(), "0".into()],
             cwd: check_dir.clone(),
+            ranks: 1,
         },
     );
     let theirs =

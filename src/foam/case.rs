@@ -217,12 +217,15 @@ pub enum Stage {
     Settle,
 }
 
-/// One OpenFOAM command of a stage.
+/// One OpenFOAM command of a stage. `ranks > 1` means an MPI run of `app ... -parallel`;
+/// the runner builds the `mpirun` line (`runner::mpi_command`), the one place that knows it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct FoamCommand {
     pub app: String,
     pub args: Vec<String>,
     pub cwd: PathBuf,
+    /// MPI ranks (1 = serial).
+    pub ranks: u32,
 }
 
 /// A file-system step before a stage's commands.
@@ -507,22 +510,22 @@ impl Case {
             app: app.into(),
             args: args.iter().map(|s| s.to_string()).collect(),
             cwd: cwd.into(),
+            ranks: 1,
         };
         let n = self.params.n_procs;
         let solver = |call: &super::version::SolverCall, cwd: &Path, resume: bool| {
             let mut v = Vec::new();
+            let args: Vec<&str> = call.args.iter().map(|s| s.as_str()).collect();
             if n > 1 {
                 if !resume {
                     v.push(cmd("decomposePar", &["-force"], cwd));
                 }
-                let np = n.to_string();
-                let mut args: Vec<&str> = vec!["--allow-run-as-root", "-np", &np, &call.app];
-                args.extend(call.args.iter().map(|s| s.as_str()));
-                args.push("-parallel");
-                v.push(cmd("mpirun", &args, cwd));
+                v.push(FoamCommand {
+                    ranks: n,
+                    ..cmd(&call.app, &args, cwd)
+                });
                 v.push(cmd("reconstructPar", &["-latestTime"], cwd));
             } else {
-                let args: Vec<&str> = call.args.iter().map(|s| s.as_str()).collect();
                 v.push(cmd(&call.app, &args, cwd));
             }
             v
@@ -1241,11 +1244,8 @@ mod tests {
         let c = case(p).unwrap();
         let m = c.commands(Stage::Morph);
         assert_eq!(m[0].app, "decomposePar");
-        assert_eq!(
-            m[1].args,
-            ["--allow-run-as-root", "-np", "2", "pimpleFoam", "-parallel"]
-        );
-        assert_eq!(c.commands(Stage::Settle)[0].app, "mpirun");
+        assert_eq!((m[1].app.as_str(), m[1].ranks), ("pimpleFoam", 2));
+        assert_eq!(c.commands(Stage::Settle)[0].ranks, 2);
     }
 
     #[test]
@@ -1292,7 +1292,7 @@ mod tests {
             std::fs::write(t.join(f), "FoamFile\n{\n}\nx 1;\n").unwrap();
         }
         let r = c.resume_commands(Stage::Morph).unwrap();
-        assert_eq!(r[0].app, "mpirun");
+        assert_eq!(r[0].ranks, 2);
         assert_eq!(r.len(), 2);
     }
 
