@@ -15,6 +15,7 @@ pub mod forces;
 pub mod geometry;
 pub mod model;
 pub mod morph;
+pub mod plan;
 pub mod report;
 pub mod runner;
 pub mod slopes;

@@ -7,7 +7,9 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
-use pipeline::spec::Spec;
+use pipeline::plan::{Options, Pipeline};
+use pipeline::report::SummaryRow;
+use pipeline::spec::{AeroBackend, Spec};
 
 /// Flutter of a span-morphing wing, from strip theory or from OpenFOAM simulations of the morph.
 #[derive(Debug, Parser)]
@@ -93,16 +95,31 @@ fn work_dir(spec: &Spec, arg: &WorkDirArg) -> PathBuf {
         .unwrap_or_else(|| Path::new("runs").join(&spec.name))
 }
 
+impl From<AeroBackendArg> for AeroBackend {
+    fn from(a: AeroBackendArg) -> Self {
+        match a {
+            AeroBackendArg::Canned => AeroBackend::Canned,
+            AeroBackendArg::Stub => AeroBackend::Stub,
+            AeroBackendArg::Openfoam => AeroBackend::Openfoam,
+        }
+    }
+}
+
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Validate { file } => {
             let spec = Spec::load(&file)?;
             println!(
-                "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds)",
+                "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
                 file.display(),
                 spec.aero.len(),
                 spec.extensions().len(),
-                spec.speeds().len()
+                spec.speeds().len(),
+                spec.cfd.as_ref().map_or(String::new(), |c| format!(
+                    ", CFD backend {:?}",
+                    c.backend
+                )
+                .to_lowercase())
             );
             Ok(())
         }
@@ -114,21 +131,62 @@ fn dispatch(cli: Cli) -> Result<()> {
         } => {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
-            let _ = (aero, force);
-            run_analytical(&spec, &dir).with_context(|| format!("pipeline `{}` failed", spec.name))
+            if aero.is_some() && spec.cfd.is_none() {
+                anyhow::bail!(
+                    "{}: --aero applies to pipelines with a `cfd` section only",
+                    file.display()
+                );
+            }
+            let t0 = std::time::Instant::now();
+            let pipeline = Pipeline::new(&spec, &file, &dir, aero.map(Into::into))?;
+            let opts = Options {
+                backend: aero.map(Into::into),
+                force,
+                progress: true,
+                catch_signals: true,
+            };
+            let mut out = std::io::stdout();
+            let report = pipeline
+                .run(&opts, &mut out)
+                .with_context(|| format!("pipeline `{}` failed", spec.name))?;
+            let results = dir.join("results");
+            if spec.cfd.is_none() && report.ran.iter().any(|s| s == "flutter") {
+                print_summary(&results.join("flutter_summary.csv"))?;
+            }
+            println!(
+                "{}: {} stage(s) ran, {} skipped in {:.2} s; results in {}",
+                spec.name,
+                report.ran.len(),
+                report.skipped.len(),
+                t0.elapsed().as_secs_f64(),
+                results.display()
+            );
+            Ok(())
         }
         Command::Status { file, work } => {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
-            println!("{}: work directory {}", spec.name, dir.display());
+            let pipeline = Pipeline::new(&spec, &file, &dir, None)?;
+            let status = pipeline.status()?;
+            if let Some(h) = &status.running {
+                println!(
+                    "a run is active: pid {} on {} since {}",
+                    h.pid.map_or("?".to_string(), |p| p.to_string()),
+                    h.host,
+                    h.started
+                );
+            }
+            for s in &status.plan.stages {
+                println!("{:<10} {}", s.name, s.decision);
+            }
             Ok(())
         }
         Command::Clean { file, work } => {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
-            if dir.exists() {
-                std::fs::remove_dir_all(&dir)
-                    .with_context(|| format!("cannot remove {}", dir.display()))?;
+            if pipeline::stages::clean(&dir)
+                .with_context(|| format!("cannot clean {}", dir.display()))?
+            {
                 println!("removed {}", dir.display());
             } else {
                 println!("nothing to clean: {} does not exist", dir.display());
@@ -138,40 +196,31 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
-/// The analytical pipeline: p-k at every morph state, results and a summary table.
-fn run_analytical(spec: &Spec, dir: &Path) -> Result<()> {
-    let t0 = std::time::Instant::now();
-    let results = pipeline::analysis::sweep(spec)?;
-    let solve = t0.elapsed();
-    let results_dir = dir.join("results");
-    let written = pipeline::analysis::write(&results_dir, spec, &results)?;
-    let report = pipeline::analysis::write_report(&results_dir, spec, &results)?;
-    print_summary(&results);
-    println!(
-        "solved {} state(s) x {} variant(s) x {} speeds in {:.3} s (total {:.3} s); results in {}, report {}",
-        spec.extensions().len(),
-        spec.aero.len(),
-        spec.speeds().len(),
-        solve.as_secs_f64(),
-        t0.elapsed().as_secs_f64(),
-        written.summary_csv.parent().unwrap_or(dir).display(),
-        report.display()
-    );
-    Ok(())
-}
-
-/// A compact flutter summary: every state when there are few, else every tenth.
-fn print_summary(results: &[pipeline::analysis::VariantResult]) {
-    let rows = pipeline::analysis::summary_rows(results);
+/// A compact flutter summary from `flutter_summary.csv`: every state when there are few,
+/// else about ten per variant.
+fn print_summary(path: &Path) -> Result<()> {
+    let mut reader =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let rows: Vec<SummaryRow> = reader
+        .deserialize()
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("cannot read {}", path.display()))?;
     let opt = |v: Option<f64>, prec: usize| v.map_or("-".to_string(), |x| format!("{x:.prec$}"));
     println!(
         "{:<18} {:>6} {:>9} {:>11} {:>9} {:>11} {:>9} {:>5}",
         "variant", "p", "span m", "V_F m/s", "f_F Hz", "V_div m/s", "dV_F %", "mode"
     );
-    for v in results {
-        let n = v.states.len();
+    let mut variants: Vec<&str> = Vec::new();
+    for r in &rows {
+        if !variants.contains(&r.variant.as_str()) {
+            variants.push(&r.variant);
+        }
+    }
+    for v in variants {
+        let mine: Vec<&SummaryRow> = rows.iter().filter(|r| r.variant == v).collect();
+        let n = mine.len();
         let stride = if n > 12 { n.div_ceil(10) } else { 1 };
-        for (i, r) in rows.iter().filter(|r| r.variant == v.variant).enumerate() {
+        for (i, r) in mine.iter().enumerate() {
             if i % stride != 0 && i + 1 != n {
                 continue;
             }
@@ -188,4 +237,5 @@ fn print_summary(results: &[pipeline::analysis::VariantResult]) {
             );
         }
     }
+    Ok(())
 }

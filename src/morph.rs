@@ -6,7 +6,7 @@
 //! the whole morph. This module is the single source of that kinematics for the case
 //! writer (pointMotionU), the force reduction (instantaneous area) and the coupling.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A constant-speed span extension from `span0` to `span1` over `[0, duration]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -20,7 +20,7 @@ pub struct MorphSchedule {
 }
 
 /// Phase of the flow at a given time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
     /// Span extending (structure and aerodynamics vary).

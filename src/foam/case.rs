@@ -1041,6 +1041,64 @@ fn time_dir_at(case_dir: &Path, t: f64) -> Result<Option<PathBuf>, CaseError> {
         .map(|(_, n)| case_dir.join(n)))
 }
 
+/// Remove every time directory later than `t` (in the case and its `processor*` directories)
+/// and the function-object output segments that started after `t`, so a stage restarted
+/// from `t` leaves no trace of an earlier run beyond it.
+pub fn remove_times_after(case_dir: &Path, t: f64) -> Result<Vec<PathBuf>, CaseError> {
+    let mut removed = Vec::new();
+    let mut roots = vec![case_dir.to_path_buf()];
+    roots.extend(processor_dirs(case_dir)?);
+    let later = |x: f64| x > t + 1e-9 * t.abs().max(1.0);
+    for root in &roots {
+        for (x, name) in time_dirs(root)? {
+            if later(x) {
+                let dir = root.join(name);
+                std::fs::remove_dir_all(&dir).map_err(io(&dir))?;
+                removed.push(dir);
+            }
+        }
+    }
+    let pp = case_dir.join("postProcessing");
+    if pp.is_dir() {
+        for fo in std::fs::read_dir(&pp).map_err(io(&pp))?.flatten() {
+            if fo.path().is_dir() {
+                for (x, name) in time_dirs(&fo.path())? {
+                    if x >= t - 1e-9 * t.abs().max(1.0) && (t > 0.0 || later(x)) {
+                        let dir = fo.path().join(name);
+                        std::fs::remove_dir_all(&dir).map_err(io(&dir))?;
+                        removed.push(dir);
+                    }
+                }
+            }
+        }
+    }
+    Ok(removed)
+}
+
+/// Before resuming a stage that started at `start`: remove the time directories after the
+/// latest complete one (a kill can leave one half written); `start` itself is never removed.
+/// For a decomposed case the same is done in every `processor*` directory.
+pub fn discard_incomplete_times(
+    case_dir: &Path,
+    fields: &[&str],
+    start: f64,
+) -> Result<Vec<PathBuf>, CaseError> {
+    let mut removed = Vec::new();
+    let mut roots = vec![case_dir.to_path_buf()];
+    roots.extend(processor_dirs(case_dir)?);
+    for root in roots {
+        let keep = latest_complete_time(&root, fields)?.map_or(start, |(t, _)| t.max(start));
+        for (x, name) in time_dirs(&root)? {
+            if x > keep + 1e-9 * keep.abs().max(1.0) {
+                let dir = root.join(name);
+                std::fs::remove_dir_all(&dir).map_err(io(&dir))?;
+                removed.push(dir);
+            }
+        }
+    }
+    Ok(removed)
+}
+
 /// The latest time directory whose `fields` are all present and completely written
 /// (a file cut short by a kill lacks the closing of its last list or `}`).
 pub fn latest_complete_time(

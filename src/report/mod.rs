@@ -9,7 +9,7 @@ pub mod plot;
 use std::io;
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::atomic;
 
@@ -35,7 +35,7 @@ pub enum ReportError {
 }
 
 /// One row of `flutter_summary.csv`: one morph state of one aerodynamic variant.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SummaryRow {
     /// Aerodynamic variant name.
     pub variant: String,
@@ -62,7 +62,7 @@ pub struct SummaryRow {
 }
 
 /// One row of `vg.csv` (long form): one mode at one speed of one state.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct VgRow {
     /// Aerodynamic variant name.
     pub variant: String,
