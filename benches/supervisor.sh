@@ -12,7 +12,9 @@
 #   (a) from the shell:    blockMesh > log 2>&1; icoFoam > log 2>&1
 #   (b) supervised:        target/release/examples/supervise CASE LOGDIR blockMesh icoFoam
 # (each in a fresh copy of the case, outside the timed region), and prints the wall times,
-# their medians and the ratio supervised / shell. Target: within 1 %.
+# their medians and the ratio supervised / shell (target: within 1 %), and the supervisor's own
+# CPU time (getrusage of the supervise process) against its children's, which is insensitive to
+# other load on the machine.
 #
 # Requires: OpenFOAM at /usr/bin (Debian v1912), and the release example:
 #   cargo build --release --example supervise
@@ -118,6 +120,8 @@ trap 'rm -rf "$tmp"' EXIT
 now() { date +%s.%N; }
 shell_times=""
 sup_times=""
+sup_cpu=""
+kid_cpu=""
 i=1
 while [ "$i" -le "$runs" ]; do
     for mode in shell sup; do
@@ -127,7 +131,11 @@ while [ "$i" -le "$runs" ]; do
         if [ $mode = shell ]; then
             (cd "$c" && blockMesh > log.blockMesh 2>&1 && icoFoam > log.icoFoam 2>&1)
         else
-            "$sup" "$c" "$c/log" blockMesh icoFoam
+            "$sup" "$c" "$c/log" blockMesh icoFoam 2> "$tmp/sup.err"
+            cpu=$(sed -n 's/^supervisor CPU \([0-9.]*\) s.*children CPU \([0-9.]*\) s$/\1 \2/p' "$tmp/sup.err")
+            echo "  supervisor CPU / solver CPU: $cpu"
+            sup_cpu="$sup_cpu ${cpu%% *}"
+            kid_cpu="$kid_cpu ${cpu##* }"
         fi
         t1=$(now)
         dt=$(awk "BEGIN { printf \"%.3f\", $t1 - $t0 }")
@@ -144,4 +152,8 @@ lines=$(awk "BEGIN { print $steps * 10 }")
 echo "steps per run: $steps (about $lines log lines)"
 echo "median shell:      $ms s"
 echo "median supervised: $mp s"
+mc=$(median $sup_cpu)
+mk=$(median $kid_cpu)
+echo "median supervisor CPU: $mc s, median solver CPU: $mk s"
+awk "BEGIN { printf \"supervisor CPU / solver CPU: %.2f %%\\n\", 100 * $mc / $mk }"
 awk "BEGIN { printf \"ratio supervised/shell: %.4f (%+.2f %%)\n\", $mp / $ms, 100 * ($mp / $ms - 1) }"

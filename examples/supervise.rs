@@ -2,7 +2,7 @@
 //!
 //! `supervise CASE LOGDIR APP [APP ...]` runs each APP (no arguments) in CASE with the minimal
 //! OpenFOAM environment, logging to `LOGDIR/<app>.N.log`, with log scanning and progress
-//! (`SUPERVISE_PROGRESS=off` disables the display). Ctrl-C stops the solver gracefully.
+//! (`SUPERVISE_PROGRESS=off` disables the display, `=plain` prints a line a second). Ctrl-C stops the solver gracefully.
 //! Used by `benches/supervisor.sh` to measure the supervisor's overhead.
 
 use pipeline::runner::{CancelToken, Job, ProgressHub, Supervision, cancel_on_signals, supervise};
@@ -25,6 +25,9 @@ async fn main() -> ExitCode {
     }
     let progress = match std::env::var("SUPERVISE_PROGRESS").as_deref() {
         Ok("off") => ProgressHub::Off,
+        Ok("plain") => ProgressHub::Plain {
+            every: std::time::Duration::from_secs(1),
+        },
         _ => ProgressHub::auto(),
     };
     let sup = Supervision {
@@ -47,5 +50,21 @@ async fn main() -> ExitCode {
             }
         }
     }
+    let (me, kids) = (
+        cpu_seconds(libc::RUSAGE_SELF),
+        cpu_seconds(libc::RUSAGE_CHILDREN),
+    );
+    eprintln!("supervisor CPU {me:.3} s (user+sys), children CPU {kids:.3} s");
     ExitCode::SUCCESS
+}
+
+/// User + system CPU seconds of `who` (getrusage).
+fn cpu_seconds(who: libc::c_int) -> f64 {
+    // SAFETY: getrusage fills the zeroed struct we pass.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(who, &mut ru) } != 0 {
+        return f64::NAN;
+    }
+    let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+    t(ru.ru_utime) + t(ru.ru_stime)
 }
