@@ -193,3 +193,77 @@ async fn two_mpi_ranks() {
     assert!(log.contains("nProcs : 2"), "{log:.1500}");
     assert!(log.contains("Finalising parallel run"));
 }
+
+/// Live (non-zombie) processes whose working directory is `case`.
+fn processes_in(case: &Path) -> Vec<(i32, String)> {
+    let case = case.canonicalize().unwrap();
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(pid) = e.file_name().to_string_lossy().parse::<i32>() else {
+            continue;
+        };
+        let Ok(cwd) = std::fs::read_link(e.path().join("cwd")) else {
+            continue;
+        };
+        let stat = std::fs::read_to_string(e.path().join("stat")).unwrap_or_default();
+        let zombie = stat
+            .rsplit(')')
+            .next()
+            .and_then(|r| r.split_whitespace().next())
+            == Some("Z");
+        if cwd == case && !zombie {
+            let comm = std::fs::read_to_string(e.path().join("comm")).unwrap_or_default();
+            out.push((pid, comm.trim().to_string()));
+        }
+    }
+    out
+}
+
+#[tokio::test]
+async fn cancelling_an_mpi_run_stops_every_rank_gracefully() {
+    if !have("icoFoam") || !have("decomposePar") || !Path::new("/usr/bin/mpirun").exists() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = cavity(d.path(), 100_000);
+    std::fs::write(
+        case.join("system/decomposeParDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
+         numberOfSubdomains 2;\nmethod simple;\nsimpleCoeffs { n (2 1 1); delta 0.001; }\n",
+    )
+    .unwrap();
+    run_ok(&job("blockMesh", &[], &case)).await;
+    run_ok(&job("decomposePar", &[], &case)).await;
+    let cancel = CancelToken::new();
+    let (c2, case2) = (cancel.clone(), case.clone());
+    let watcher = tokio::spawn(async move {
+        tokio::time::sleep(Duration::from_millis(1500)).await;
+        let ranks: Vec<_> = processes_in(&case2)
+            .into_iter()
+            .filter(|(_, c)| c == "icoFoam")
+            .collect();
+        c2.cancel();
+        ranks
+    });
+    let r = supervise(
+        &job("icoFoam", &[], &case).mpi(2),
+        &Supervision::default(),
+        &cancel,
+    )
+    .await;
+    let ranks = watcher.await.unwrap();
+    assert_eq!(ranks.len(), 2, "two ranks were running: {ranks:?}");
+    match r {
+        Err(RunError::Cancelled { graceful: true, .. }) => {}
+        other => panic!("expected a graceful stop, got {other:?}"),
+    }
+    // Both ranks wrote the stop time.
+    for p in ["processor0", "processor1"] {
+        assert!(
+            !time_dirs(&case.join(p)).is_empty(),
+            "{p} wrote no time directory"
+        );
+    }
+    let left = processes_in(&case);
+    assert!(left.is_empty(), "processes left behind: {left:?}");
+}

@@ -385,3 +385,43 @@ async fn missing_program_is_a_spawn_error() {
     assert!(matches!(e, RunError::Spawn { .. }), "{e:?}");
     assert!(e.to_string().contains("/nonexistent/simpleFoam"));
 }
+
+// ---- The supervising process itself dies (SIGKILL): the test binary re-runs itself. ----
+
+const CHILD: &str = "PIPELINE_RUNNER_TEST_CHILD";
+
+/// Child-process mode: supervise a fake solver that ignores USR1/TERM; a no-op normally.
+#[test]
+fn child_entry() {
+    let Ok(dir) = std::env::var(CHILD) else {
+        return;
+    };
+    let dir = PathBuf::from(dir);
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let script =
+        "trap '' USR1 TERM; echo $$ > solver.pid; while true; do echo 'Time = 1'; sleep 0.1; done";
+    let _ = rt.block_on(supervise(&sh(&dir, script), &quick(), &CancelToken::new()));
+}
+
+#[test]
+fn sigkill_of_the_supervisor_takes_the_solver_with_it() {
+    let d = tempfile::tempdir().unwrap();
+    let mut sup = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "child_entry", "--nocapture", "--test-threads=1"])
+        .env(CHILD, d.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let solver = read_pid(&d.path().join("solver.pid"));
+    assert!(alive(solver));
+    sup.kill().unwrap(); // SIGKILL: no destructor runs in the supervisor
+    sup.wait().unwrap();
+    assert!(
+        wait_gone(solver),
+        "solver {solver} outlived its SIGKILLed supervisor"
+    );
+}

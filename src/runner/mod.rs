@@ -7,7 +7,14 @@
 //! the solver's own writes cost what they cost under a shell redirection), and stops the whole
 //! group on cancellation:
 //! SIGUSR1 (OpenFOAM's `stopAtWriteNowSignal 10`: write the current time and stop), then SIGTERM
-//! after a grace period, then SIGKILL. Dropping the supervising future kills the group too.
+//! after a grace period, then SIGKILL. Dropping the supervising future kills the group too, and
+//! the child gets SIGKILL if the supervising process itself dies (`PR_SET_PDEATHSIG`; Linux
+//! delivers it when the *thread* that spawned the child exits, so supervise from the main
+//! thread or from runtime worker threads, not from short-lived threads).
+//!
+//! MPI: Open MPI puts every rank in its own process group, so the group signals reach `mpirun`
+//! only; `mpirun` forwards SIGUSR1/SIGTERM to its ranks, and the ranks exit by themselves when
+//! `mpirun` is killed (checked with v1912 and Open MPI 4.1).
 
 pub mod cancel;
 pub mod log;
@@ -232,6 +239,31 @@ impl Drop for GroupGuard {
     }
 }
 
+/// In the forked child: get SIGKILL when the supervising process dies, even by SIGKILL
+/// (`PR_SET_PDEATHSIG`; mpirun's ranks then exit on their own when mpirun dies). Fails if the
+/// parent is already gone.
+fn die_with_parent(parent: libc::pid_t) -> io::Result<()> {
+    // SAFETY: prctl and getppid are async-signal-safe syscalls without memory arguments.
+    unsafe {
+        if libc::prctl(
+            libc::PR_SET_PDEATHSIG,
+            libc::SIGKILL as libc::c_ulong,
+            0,
+            0,
+            0,
+        ) != 0
+        {
+            return Err(io::Error::last_os_error());
+        }
+        if libc::getppid() != parent {
+            return Err(io::Error::other(
+                "the supervisor exited before the solver started",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// kill(-pgid, sig); ESRCH (nobody left) is fine.
 fn signal_group(pgid: libc::pid_t, sig: libc::c_int) {
     if pgid > 1 {
@@ -382,6 +414,11 @@ pub async fn supervise(
         .stderr(Stdio::from(log_file))
         .process_group(0)
         .kill_on_drop(true);
+    let parent = std::process::id() as libc::pid_t;
+    // SAFETY: the closure runs between fork and exec and only makes async-signal-safe calls.
+    unsafe {
+        cmd.pre_exec(move || die_with_parent(parent));
+    }
     let spawned = cmd.spawn();
     drop(cmd); // closes the parent's copies of the log's write descriptors
     let mut child = spawned.map_err(spawn_err)?;
