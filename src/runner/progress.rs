@@ -214,6 +214,15 @@ mod tests {
     }
 
     #[test]
+    fn tracker_reports_fraction_of_end_time() {
+        let live = Live::default();
+        let mut t = ProgressHub::Off.track("morph/pimpleFoam", Some(0.8));
+        assert_eq!(t.sample(&live), "starting");
+        live.step(0.2);
+        assert_eq!(t.sample(&live), "t = 0.2 / 0.8 (25.0 %)");
+    }
+
+    #[test]
     fn live_state_round_trips() {
         let l = Live::default();
         assert_eq!(l.time(), None);

@@ -6,6 +6,30 @@
 //! Concrete stages implement [`Stage`] (or use [`FnStage`]). A stage's `run` gets a
 //! [`StageContext`] that runs supervised solvers ([`StageContext::run_job`],
 //! [`StageContext::run_jobs`] for concurrent cases within the core budget).
+//!
+//! Work directory layout: `manifest.json` (one record per stage: fingerprint, per-key input
+//! hashes, status, start/end time, outputs), `.lock` (holder PID, host, start time),
+//! `log/<stage>/<app>.N.log` (+ `<app>.latest.log`). A stage's record is written `running` when
+//! it starts and `done` only after its `run` returned, i.e. after its outputs are complete; a
+//! crash in between leaves `running`, which the planner reports as interrupted and reruns.
+//!
+//! ```no_run
+//! use pipeline::stages::{Engine, FnStage, Stage, Versions};
+//! use serde_json::json;
+//!
+//! let mesh = FnStage::new("mesh", &[], json!({"cfd": {"mesh": {"surface_level": 3}}}), |ctx| {
+//!     let job = ctx.job("blockMesh", &[], &ctx.work.join("case")).end_time(0.0);
+//!     let done = ctx.run_job(&job)?;
+//!     Ok(json!({"log": done.log}))
+//! })
+//! .with_template("blockMeshDict", "...template text...");
+//! let flutter = FnStage::new("flutter", &["mesh"], json!({"flutter": {"n": 100}}), |_| Ok(json!({})));
+//! let stages: Vec<&dyn Stage> = vec![&mesh, &flutter];
+//! let versions = Versions { program: env!("CARGO_PKG_VERSION").into(), openfoam: "openfoam.com v1912".into() };
+//! let engine = Engine::new(stages, std::path::Path::new("work"), versions).unwrap();
+//! print!("{}", engine.status().unwrap()); // `pipeline status`
+//! engine.run(&["mesh".to_string()], &mut std::io::stderr()).unwrap(); // `pipeline run --force mesh`
+//! ```
 
 pub mod fingerprint;
 pub mod lock;
@@ -279,11 +303,27 @@ pub struct StatusReport {
     pub running: Option<Holder>,
 }
 
+impl std::fmt::Display for StatusReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(h) = &self.running {
+            writeln!(
+                f,
+                "a run is active: PID {} on {}, started {}",
+                h.pid.map_or("?".to_string(), |p| p.to_string()),
+                h.host,
+                h.started
+            )?;
+        }
+        self.plan.fmt(f)
+    }
+}
+
 /// The stage engine for one work directory.
 pub struct Engine<'a> {
     stages: Vec<&'a dyn Stage>,
     work: PathBuf,
     pub versions: Versions,
+    /// Supervision of the solvers (default: progress bars on a terminal, else plain lines).
     pub supervision: Supervision,
     pub budget: CoreBudget,
     /// Install Ctrl-C / SIGTERM handlers that cancel the run (the CLI wants this; tests not).
@@ -303,7 +343,10 @@ impl<'a> Engine<'a> {
             stages,
             work: work.to_path_buf(),
             versions,
-            supervision: Supervision::default(),
+            supervision: Supervision {
+                progress: runner::ProgressHub::auto(),
+                ..Supervision::default()
+            },
             budget: CoreBudget::machine(),
             catch_signals: true,
             cancel: CancelToken::new(),

@@ -248,3 +248,44 @@ pub fn plan(
     }
     Ok(Plan { stages: out })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stages::FnStage;
+    use serde_json::json;
+
+    fn st<'a>(name: &str, deps: &[&'a str]) -> FnStage<'a> {
+        FnStage::new(name, deps, json!({}), |_| Ok(json!({})))
+    }
+
+    #[test]
+    fn dependency_order_and_dependents() {
+        // Defined out of order: report first.
+        let (r, f, m, g) = (
+            st("report", &["flutter"]),
+            st("flutter", &["mesh", "geometry"]),
+            st("mesh", &["geometry"]),
+            st("geometry", &[]),
+        );
+        let stages: Vec<&dyn Stage> = vec![&r, &f, &m, &g];
+        let order: Vec<&str> = topo_order(&stages)
+            .unwrap()
+            .into_iter()
+            .map(|i| stages[i].name())
+            .collect();
+        assert_eq!(order, ["geometry", "mesh", "flutter", "report"]);
+        let dep: Vec<String> = with_dependents(&stages, "mesh").into_iter().collect();
+        assert_eq!(dep, ["flutter", "mesh", "report"]);
+    }
+
+    #[test]
+    fn long_change_lists_are_shortened() {
+        let c = |k: &str| Change::Added(k.to_string());
+        let d = Decision::Stale(vec![c("a"), c("b"), c("c"), c("d"), c("e")]);
+        assert_eq!(
+            d.to_string(),
+            "stale because a added, b added, c added and 2 more"
+        );
+    }
+}
