@@ -94,6 +94,11 @@ fn chain<'a>(
                 })?;
                 Ok(json!({"file": f}))
             });
+            let s = s.with_check(|out, _| match out["file"].as_str() {
+                Some(f) if Path::new(f).exists() => Ok(()),
+                Some(f) => Err(format!("{f} was deleted")),
+                None => Err("no output file recorded".into()),
+            });
             if name == "mesh" {
                 s.with_template("snappyHexMeshDict", "castellatedMesh true;\n")
             } else {
@@ -304,6 +309,23 @@ fn a_failure_stops_downstream_and_the_run_resumes_after_the_fix() {
         out.contains("morph: runs (failed (morph: 3 mesh checks failed))"),
         "{out}"
     );
+}
+
+#[test]
+fn a_deleted_output_reruns_its_stage_and_dependents() {
+    let d = tempfile::tempdir().unwrap();
+    let s = spec();
+    run(&s, d.path(), &[], None).2.unwrap();
+    let f = d.path().join("slopes.out");
+    std::fs::remove_file(&f).unwrap();
+    let st = status(&s, d.path());
+    assert_eq!(
+        st[6].1.to_string(),
+        format!("outputs missing: {} was deleted", f.display())
+    );
+    let (ran, _, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, ["slopes", "flutter", "report"]);
 }
 
 #[test]

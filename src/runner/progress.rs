@@ -100,6 +100,18 @@ impl ProgressHub {
         }
     }
 
+    /// Print a line without tearing the bars (through indicatif when bars are shown).
+    pub fn println(&self, line: &str) {
+        match self {
+            ProgressHub::Bars(mp) => {
+                if mp.println(line).is_err() {
+                    eprintln!("{line}");
+                }
+            }
+            _ => eprintln!("{line}"),
+        }
+    }
+
     /// How often the supervisor should sample the live state.
     pub fn tick(&self) -> Duration {
         match self {

@@ -66,9 +66,15 @@ pub trait Stage {
     }
     /// Do the work. Return only when the outputs are complete.
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError>;
+    /// Whether the recorded outputs of a done stage are still there (e.g. its case directory
+    /// was not deleted); `Err(what is missing)` makes the stage rerun.
+    fn check_outputs(&self, _outputs: &Outputs, _work: &Path) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 type RunFn<'a> = Box<dyn Fn(&StageContext) -> Result<Outputs, StageError> + 'a>;
+type CheckFn<'a> = Box<dyn Fn(&Outputs, &Path) -> Result<(), String> + 'a>;
 
 /// A stage made of a name, dependencies, inputs and a closure.
 pub struct FnStage<'a> {
@@ -77,6 +83,7 @@ pub struct FnStage<'a> {
     pub inputs: Value,
     pub templates: Vec<(String, String)>,
     run: RunFn<'a>,
+    check: Option<CheckFn<'a>>,
 }
 
 impl<'a> FnStage<'a> {
@@ -92,7 +99,17 @@ impl<'a> FnStage<'a> {
             inputs,
             templates: Vec::new(),
             run: Box::new(run),
+            check: None,
         }
+    }
+
+    /// Check that a done stage's outputs still exist (see [`Stage::check_outputs`]).
+    pub fn with_check(
+        mut self,
+        check: impl Fn(&Outputs, &Path) -> Result<(), String> + 'a,
+    ) -> Self {
+        self.check = Some(Box::new(check));
+        self
     }
 
     pub fn with_template(mut self, name: &str, text: &str) -> Self {
@@ -116,6 +133,9 @@ impl Stage for FnStage<'_> {
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         (self.run)(ctx)
+    }
+    fn check_outputs(&self, outputs: &Outputs, work: &Path) -> Result<(), String> {
+        self.check.as_ref().map_or(Ok(()), |c| c(outputs, work))
     }
 }
 
@@ -365,7 +385,13 @@ impl<'a> Engine<'a> {
     /// What a run with `force` would do.
     pub fn plan(&self, force: &[String]) -> Result<Plan, EngineError> {
         let manifest = Manifest::load(&self.work)?;
-        Ok(plan::plan(&self.stages, &manifest, &self.versions, force)?)
+        Ok(plan::plan(
+            &self.stages,
+            &manifest,
+            &self.versions,
+            force,
+            &self.work,
+        )?)
     }
 
     /// Per stage: done / stale because X / pending / failed (reason); and the active run.
@@ -381,7 +407,7 @@ impl<'a> Engine<'a> {
     pub fn run(&self, force: &[String], out: &mut dyn Write) -> Result<RunReport, EngineError> {
         let _lock = WorkLock::acquire(&self.work)?;
         let mut manifest = Manifest::load(&self.work)?;
-        let plan = plan::plan(&self.stages, &manifest, &self.versions, force)?;
+        let plan = plan::plan(&self.stages, &manifest, &self.versions, force, &self.work)?;
         let mut report = RunReport::default();
         if plan.stages.iter().all(|s| !s.runs()) {
             for s in &plan.stages {

@@ -23,6 +23,8 @@ pub enum Decision {
     Interrupted,
     /// `--force` named this stage.
     Forced,
+    /// Recorded done, but its outputs are gone (what is missing).
+    OutputsMissing(String),
     /// Up to date itself, but this upstream stage runs.
     Upstream(String),
 }
@@ -56,6 +58,7 @@ impl fmt::Display for Decision {
             Decision::Failed(r) => write!(f, "failed ({r})"),
             Decision::Interrupted => write!(f, "interrupted (resumes)"),
             Decision::Forced => write!(f, "forced"),
+            Decision::OutputsMissing(m) => write!(f, "outputs missing: {m}"),
             Decision::Upstream(d) => write!(f, "upstream {d} runs"),
         }
     }
@@ -167,12 +170,13 @@ pub fn with_dependents(stages: &[&dyn Stage], name: &str) -> BTreeSet<String> {
 }
 
 /// Plan a run: per stage (in dependency order) its fingerprint and decision. `force` names
-/// stages to rerun (with their dependents).
+/// stages to rerun (with their dependents). `work` is handed to [`Stage::check_outputs`].
 pub fn plan(
     stages: &[&dyn Stage],
     manifest: &Manifest,
     versions: &Versions,
     force: &[String],
+    work: &std::path::Path,
 ) -> Result<Plan, GraphError> {
     let order = topo_order(stages)?;
     for f in force {
@@ -212,7 +216,10 @@ pub fn plan(
             Some(r) => match &r.status {
                 Status::Running | Status::Cancelled => Decision::Interrupted,
                 Status::Failed { reason, .. } => Decision::Failed(reason.clone()),
-                Status::Done if r.fingerprint == fp => Decision::Done,
+                Status::Done if r.fingerprint == fp => match s.check_outputs(&r.outputs, work) {
+                    Ok(()) => Decision::Done,
+                    Err(missing) => Decision::OutputsMissing(missing),
+                },
                 Status::Done => {
                     let changes = fingerprint::diff(&r.inputs, &summary);
                     if changes.is_empty() {
