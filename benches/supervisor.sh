@@ -12,7 +12,8 @@
 #   (a) from the shell:    blockMesh > log 2>&1; icoFoam > log 2>&1
 #   (b) supervised:        target/release/examples/supervise CASE LOGDIR blockMesh icoFoam
 # (each in a fresh copy of the case, outside the timed region), and prints the wall times,
-# their medians and the ratio supervised / shell (target: within 1 %), and the supervisor's own
+# their medians, the ratio of the medians and the median of the per-pair ratios (each pair runs
+# back to back, so it sees about the same machine load), target: within 1 %, and the supervisor's own
 # CPU time (getrusage of the supervise process) against its children's, which is insensitive to
 # other load on the machine.
 #
@@ -122,6 +123,8 @@ shell_times=""
 sup_times=""
 sup_cpu=""
 kid_cpu=""
+pair_ratios=""
+last_shell=1
 i=1
 while [ "$i" -le "$runs" ]; do
     for mode in shell sup; do
@@ -140,7 +143,13 @@ while [ "$i" -le "$runs" ]; do
         t1=$(now)
         dt=$(awk "BEGIN { printf \"%.3f\", $t1 - $t0 }")
         echo "run $i $mode: $dt s"
-        if [ $mode = shell ]; then shell_times="$shell_times $dt"; else sup_times="$sup_times $dt"; fi
+        if [ $mode = shell ]; then
+            shell_times="$shell_times $dt"
+            last_shell=$dt
+        else
+            sup_times="$sup_times $dt"
+            pair_ratios="$pair_ratios $(awk "BEGIN { printf \"%.4f\", $dt / $last_shell }")"
+        fi
         rm -rf "$c"
     done
     i=$((i + 1))
@@ -156,4 +165,5 @@ mc=$(median $sup_cpu)
 mk=$(median $kid_cpu)
 echo "median supervisor CPU: $mc s, median solver CPU: $mk s"
 awk "BEGIN { printf \"supervisor CPU / solver CPU: %.2f %%\\n\", 100 * $mc / $mk }"
-awk "BEGIN { printf \"ratio supervised/shell: %.4f (%+.2f %%)\n\", $mp / $ms, 100 * ($mp / $ms - 1) }"
+echo "median of the per-pair ratios supervised/shell: $(median $pair_ratios)"
+awk "BEGIN { printf \"ratio of the medians supervised/shell: %.4f (%+.2f %%)\n\", $mp / $ms, 100 * ($mp / $ms - 1) }"

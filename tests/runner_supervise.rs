@@ -311,6 +311,42 @@ async fn escalates_to_sigkill_and_leaves_no_orphan() {
 }
 
 #[tokio::test]
+async fn a_second_cancel_skips_the_graceful_wait() {
+    let d = tempfile::tempdir().unwrap();
+    // Ignores USR1 (never stops gracefully) but dies on TERM.
+    let script =
+        "trap '' USR1; echo $$ > self.pid; while true; do echo 'Time = 1'; sleep 0.1; done";
+    let job = sh(d.path(), script);
+    let cancel = CancelToken::new();
+    let (c2, dir) = (cancel.clone(), d.path().to_path_buf());
+    tokio::spawn(async move {
+        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
+            .await
+            .unwrap();
+        c2.cancel();
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        c2.cancel();
+    });
+    let sup = Supervision {
+        stop_grace: Duration::from_secs(60),
+        ..quick()
+    };
+    let t = Instant::now();
+    let r = supervise(&job, &sup, &cancel).await;
+    assert!(
+        matches!(
+            r,
+            Err(RunError::Cancelled {
+                graceful: false,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+}
+
+#[tokio::test]
 async fn grandchild_left_behind_by_a_finished_solver_is_killed() {
     let d = tempfile::tempdir().unwrap();
     let script = "sleep 300 & echo $! > child.pid; echo done";

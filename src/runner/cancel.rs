@@ -1,13 +1,14 @@
 //! A cloneable cancellation token: Ctrl-C, SIGTERM or a failure elsewhere cancels it, and
-//! every supervised child then stops gracefully.
+//! every supervised child then stops gracefully. Cancelling a second time (a second Ctrl-C)
+//! escalates: the supervisors skip the rest of the graceful wait and terminate their solvers.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use tokio::sync::Notify;
 
 #[derive(Debug, Default)]
 struct Inner {
-    flag: AtomicBool,
+    count: AtomicUsize,
     notify: Notify,
 }
 
@@ -20,30 +21,48 @@ impl CancelToken {
         Self::default()
     }
 
-    /// Cancel: wakes every task waiting in [`CancelToken::cancelled`].
+    /// Cancel (the first call) or escalate (later calls); wakes every waiting task.
     pub fn cancel(&self) {
-        self.0.flag.store(true, Ordering::SeqCst);
+        self.0.count.fetch_add(1, Ordering::SeqCst);
         self.0.notify.notify_waiters();
     }
 
     pub fn is_cancelled(&self) -> bool {
-        self.0.flag.load(Ordering::SeqCst)
+        self.level() >= 1
     }
 
-    /// Resolves once the token is cancelled.
-    pub async fn cancelled(&self) {
+    /// True after a second cancellation: stop now, do not wait for a graceful stop.
+    pub fn is_escalated(&self) -> bool {
+        self.level() >= 2
+    }
+
+    fn level(&self) -> usize {
+        self.0.count.load(Ordering::SeqCst)
+    }
+
+    async fn reached(&self, level: usize) {
         loop {
             let notified = self.0.notify.notified();
-            if self.is_cancelled() {
+            if self.level() >= level {
                 return;
             }
             notified.await;
         }
     }
+
+    /// Resolves once the token is cancelled.
+    pub async fn cancelled(&self) {
+        self.reached(1).await
+    }
+
+    /// Resolves once the token is cancelled a second time.
+    pub async fn escalated(&self) {
+        self.reached(2).await
+    }
 }
 
-/// Cancel `token` on Ctrl-C (SIGINT) or SIGTERM. Must be called inside a tokio runtime;
-/// the returned task runs until the runtime ends.
+/// Cancel `token` on Ctrl-C (SIGINT) or SIGTERM; a second signal escalates. Must be called
+/// inside a tokio runtime; the returned task runs until the runtime ends.
 pub fn cancel_on_signals(token: CancelToken) -> std::io::Result<tokio::task::JoinHandle<()>> {
     use tokio::signal::unix::{SignalKind, signal};
     let mut int = signal(SignalKind::interrupt())?;
@@ -55,9 +74,33 @@ pub fn cancel_on_signals(token: CancelToken) -> std::io::Result<tokio::task::Joi
                 _ = term.recv() => {},
             }
             if !token.is_cancelled() {
-                eprintln!("pipeline: interrupted, asking the solvers to write and stop");
+                eprintln!(
+                    "pipeline: interrupted; asking the solvers to write and stop \
+                     (interrupt again to terminate them now)"
+                );
+            } else if !token.is_escalated() {
+                eprintln!("pipeline: interrupted again; terminating the solvers");
             }
             token.cancel();
         }
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test]
+    async fn levels() {
+        let t = CancelToken::new();
+        assert!(!t.is_cancelled());
+        let t2 = t.clone();
+        let waiter = tokio::spawn(async move { t2.escalated().await });
+        t.cancel();
+        t.cancelled().await;
+        assert!(t.is_cancelled() && !t.is_escalated());
+        t.cancel();
+        waiter.await.unwrap();
+        assert!(t.is_escalated());
+    }
 }

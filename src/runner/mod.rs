@@ -478,6 +478,12 @@ pub async fn supervise(
                     deadline = tokio::time::Instant::now() + sup.stop_grace;
                 }
             }
+            _ = cancel.escalated(), if cancelled && phase == Phase::Graceful => {
+                // A second Ctrl-C: do not wait for the graceful stop.
+                signal_group(pid, libc::SIGTERM);
+                phase = Phase::Term;
+                deadline = tokio::time::Instant::now() + sup.term_grace;
+            }
             _ = tokio::time::sleep_until(deadline), if phase != Phase::Running && phase != Phase::Kill => {
                 if phase == Phase::Graceful {
                     signal_group(pid, libc::SIGTERM);
