@@ -35,7 +35,10 @@ async fn main() -> ExitCode {
         ..Supervision::default()
     };
     for app in &args[2..] {
-        let job = Job::new(app, &[], &case, &log_dir).openfoam_env();
+        let mut job = Job::new(app, &[], &case, &log_dir).openfoam_env();
+        if let Some(end) = end_time(&case) {
+            job = job.end_time(end);
+        }
         match supervise(&job, &sup, &cancel).await {
             Ok(f) => eprintln!(
                 "{app}: ok, {} steps, last time {:?}, {:.2} s, log {}",
@@ -56,6 +59,15 @@ async fn main() -> ExitCode {
     );
     eprintln!("supervisor CPU {me:.3} s (user+sys), children CPU {kids:.3} s");
     ExitCode::SUCCESS
+}
+
+/// `endTime` of `CASE/system/controlDict`, for the progress display.
+fn end_time(case: &std::path::Path) -> Option<f64> {
+    let text = std::fs::read_to_string(case.join("system/controlDict")).ok()?;
+    text.lines().find_map(|l| {
+        let v = l.trim().strip_prefix("endTime")?.trim().strip_suffix(';')?;
+        v.trim().parse().ok()
+    })
 }
 
 /// User + system CPU seconds of `who` (getrusage).

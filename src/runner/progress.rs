@@ -126,7 +126,14 @@ impl ProgressHub {
         let bar = match self {
             ProgressHub::Bars(mp) => {
                 let bar = mp.add(ProgressBar::new(1000));
-                let style = ProgressStyle::with_template("{prefix:>24} [{bar:30}] {msg}")
+                // A bar when the end time is known, a spinner otherwise; short enough for 80
+                // columns.
+                let template = if end.is_some() {
+                    "{prefix} [{bar:20}] {msg}"
+                } else {
+                    "{prefix} {spinner} {msg}"
+                };
+                let style = ProgressStyle::with_template(template)
                     .unwrap_or_else(|_| ProgressStyle::default_bar())
                     .progress_chars("=> ");
                 bar.set_style(style);
