@@ -433,7 +433,13 @@ fn the_lock_refuses_a_second_process_and_names_it() {
         "{msg}"
     );
     assert!(ran.borrow().is_empty());
-    assert_eq!(e.status().unwrap().running.unwrap().pid, Some(child.id()));
+    let st = e.status().unwrap();
+    assert_eq!(st.running.as_ref().unwrap().pid, Some(child.id()));
+    assert!(
+        st.to_string()
+            .starts_with(&format!("a run is active: PID {} on ", child.id())),
+        "{st}"
+    );
     assert!(
         pipeline::stages::clean(d.path()).is_err(),
         "clean must refuse while locked"
@@ -547,6 +553,12 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     );
     let m = Manifest::load(&work).unwrap();
     assert_eq!(m.stages["morph"].status, Status::Cancelled);
+    let st = e.status().unwrap();
+    assert_eq!(st.plan.stages[0].decision, Decision::Cancelled);
+    assert_eq!(
+        st.to_string(),
+        "morph: cancelled (resumes)\nsettle: pending\n"
+    );
     assert!(!m.stages.contains_key("settle"));
     let log = std::fs::read_to_string(work.join("log/morph/sh.1.log")).unwrap();
     assert!(log.ends_with("stopping\n"), "{log}");

@@ -334,7 +334,13 @@ impl std::fmt::Display for StatusReport {
                 h.started
             )?;
         }
-        self.plan.fmt(f)
+        for s in &self.plan.stages {
+            match (&s.decision, &self.running) {
+                (Decision::Interrupted, Some(_)) => writeln!(f, "{}: running", s.name)?,
+                (d, _) => writeln!(f, "{}: {d}", s.name)?,
+            }
+        }
+        Ok(())
     }
 }
 

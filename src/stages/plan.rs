@@ -19,8 +19,11 @@ pub enum Decision {
     Pending,
     /// The last attempt failed (with its reason).
     Failed(String),
-    /// The last attempt was interrupted (crash, kill, reboot) or cancelled.
+    /// The last attempt was interrupted (crash, kill, reboot) before it completed; or it is
+    /// running right now (see [`super::StatusReport`]).
     Interrupted,
+    /// The last attempt was cancelled (Ctrl-C, SIGTERM).
+    Cancelled,
     /// `--force` named this stage.
     Forced,
     /// Recorded done, but its outputs are gone (what is missing).
@@ -57,6 +60,7 @@ impl fmt::Display for Decision {
             Decision::Pending => write!(f, "pending"),
             Decision::Failed(r) => write!(f, "failed ({r})"),
             Decision::Interrupted => write!(f, "interrupted (resumes)"),
+            Decision::Cancelled => write!(f, "cancelled (resumes)"),
             Decision::Forced => write!(f, "forced"),
             Decision::OutputsMissing(m) => write!(f, "outputs missing: {m}"),
             Decision::Upstream(d) => write!(f, "upstream {d} runs"),
@@ -214,7 +218,8 @@ pub fn plan(
             _ if forced.contains(s.name()) => Decision::Forced,
             None => Decision::Pending,
             Some(r) => match &r.status {
-                Status::Running | Status::Cancelled => Decision::Interrupted,
+                Status::Running => Decision::Interrupted,
+                Status::Cancelled => Decision::Cancelled,
                 Status::Failed { reason, .. } => Decision::Failed(reason.clone()),
                 Status::Done if r.fingerprint == fp => match s.check_outputs(&r.outputs, work) {
                     Ok(()) => Decision::Done,
