@@ -12,6 +12,14 @@
 //! delivers it when the *thread* that spawned the child exits, so supervise from the main
 //! thread or from runtime worker threads, not from short-lived threads).
 //!
+//! Because every child has its own process group, a Ctrl-C at the terminal reaches only the
+//! pipeline (the terminal signals its foreground group), which then asks each solver to write
+//! and stop ([`cancel_on_signals`]; a second Ctrl-C terminates them without waiting).
+//!
+//! Cost: the scanner handles about 10 million log lines per CPU-second (2.2 M icoFoam lines,
+//! 145 MB, in 0.22 s CPU, release build), i.e. ~0.3 % of icoFoam's own CPU on a 20x20 cavity
+//! that prints about 34 000 lines per CPU-second; see `benches/supervisor.sh`.
+//!
 //! MPI: Open MPI puts every rank in its own process group, so the group signals reach `mpirun`
 //! only; `mpirun` forwards SIGUSR1/SIGTERM to its ranks, and the ranks exit by themselves when
 //! `mpirun` is killed (checked with v1912 and Open MPI 4.1).
