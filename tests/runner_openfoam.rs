@@ -59,6 +59,8 @@ async fn blockmesh_and_icofoam_run_to_the_end() {
     let case = cavity(d.path(), 200);
     let b = run_ok(&job("blockMesh", &[], &case)).await;
     assert_eq!(b.steps, 0);
+    let blog = std::fs::read_to_string(&b.log).unwrap();
+    assert!(!blog.contains("PWD is invalid"), "{blog:.1500}");
     let f = run_ok(&job("icoFoam", &[], &case).end_time(1.0)).await;
     // 200 steps of dt = 0.005 end at t = 1.
     assert_eq!(f.steps, 200);
@@ -266,4 +268,21 @@ async fn cancelling_an_mpi_run_stops_every_rank_gracefully() {
     }
     let left = processes_in(&case);
     assert!(left.is_empty(), "processes left behind: {left:?}");
+}
+
+#[test]
+fn detects_the_installed_openfoam() {
+    if !have("foamDictionary") {
+        return;
+    }
+    let env = vec![
+        (
+            "WM_PROJECT_DIR".to_string(),
+            "/usr/share/openfoam".to_string(),
+        ),
+        ("PATH".to_string(), "/usr/bin:/bin".to_string()),
+    ];
+    let v = pipeline::runner::detect_openfoam_version("foamDictionary", &env).unwrap();
+    // Debian bookworm ships ESI OpenFOAM v1912 (1912.200626).
+    assert_eq!(v, "openfoam.com 1912, build (patch=200626)");
 }

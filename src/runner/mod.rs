@@ -29,11 +29,13 @@ pub mod log;
 pub mod mpi;
 pub mod progress;
 pub mod scan;
+pub mod version;
 
 pub use cancel::{CancelToken, cancel_on_signals};
 pub use mpi::{CoreBudget, mpi_command, running_as_root};
 pub use progress::{Live, ProgressHub};
 pub use scan::{Failure, LineEvent, Scanner};
+pub use version::detect_version as detect_openfoam_version;
 
 use std::fmt;
 use std::fs::File;
@@ -415,8 +417,14 @@ pub async fn supervise(
     let mut cmd = tokio::process::Command::new(&job.program);
     cmd.args(&job.args)
         .env_clear()
-        .envs(job.env.iter().map(|(k, v)| (k, v)))
-        .current_dir(&job.cwd)
+        .envs(job.env.iter().map(|(k, v)| (k, v)));
+    // OpenFOAM warns "PWD is invalid" without a PWD matching the working directory.
+    if !job.env.iter().any(|(k, _)| k == "PWD")
+        && let Ok(abs) = std::path::absolute(&job.cwd)
+    {
+        cmd.env("PWD", abs);
+    }
+    cmd.current_dir(&job.cwd)
         .stdin(Stdio::null())
         .stdout(Stdio::from(out))
         .stderr(Stdio::from(log_file))
