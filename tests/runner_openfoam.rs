@@ -166,6 +166,12 @@ async fn a_missing_field_is_a_foam_fatal_error_with_its_message() {
                 "{tail}"
             );
             assert!(tail.contains("FOAM exiting"), "{tail}");
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with("icoFoam failed: FOAM FATAL ERROR: cannot find file \""),
+                "{msg}"
+            );
+            assert!(msg.lines().next().unwrap().ends_with("0/p\""), "{msg}");
         }
         other => panic!("{other:?}"),
     }

@@ -128,9 +128,11 @@ async fn foam_fatal_error_is_reported_with_its_message() {
          echo; echo '    From function Foam::IFstream'; echo 'FOAM exiting'; exit 1",
     )
     .await;
-    assert!(
-        matches!(reason, Reason::Log(Failure::FoamFatal(_))),
-        "{reason:?}"
+    assert_eq!(
+        reason,
+        Reason::Log(Failure::FoamFatal(
+            "FOAM FATAL ERROR: cannot find file \"0/U\"".into()
+        ))
     );
     // The solver was allowed to finish writing its message.
     assert!(
@@ -218,7 +220,7 @@ async fn error_message_names_reason_log_and_tail() {
     .await
     .unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("test/fake failed: exit code 2"), "{msg}");
+    assert!(msg.starts_with("test/fake failed: exit code 2\n"), "{msg}");
     assert!(
         msg.contains("log/test/sh.1.log") && msg.contains("hello"),
         "{msg}"
@@ -459,5 +461,20 @@ fn sigkill_of_the_supervisor_takes_the_solver_with_it() {
     assert!(
         wait_gone(solver),
         "solver {solver} outlived its SIGKILLed supervisor"
+    );
+}
+
+#[tokio::test]
+async fn a_divergence_is_reported_with_time_and_last_courant_number() {
+    let d = tempfile::tempdir().unwrap();
+    let script = "for t in 0.1 0.2 0.3; do echo \"Courant Number mean: 0.5 max: 4$t\"; echo \"Time = $t\"; done; \
+                  echo '#1  Foam::sigFpe::sigHandler(int) at ??:?'; kill -FPE $$";
+    let e = supervise(&sh(d.path(), script), &quick(), &CancelToken::new())
+        .await
+        .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with("test/fake failed at t = 0.3 (Courant max 40.3): floating point exception"),
+        "{msg}"
     );
 }

@@ -508,7 +508,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     let err = e.run(&[], &mut std::io::sink()).unwrap_err();
     let msg = err.to_string();
     assert!(
-        msg.contains("stage mesh failed: mesh/sh failed: OpenFOAM fatal error"),
+        msg.contains("stage mesh failed: mesh/sh failed at t = 1: FOAM FATAL ERROR: bad mesh"),
         "{msg}"
     );
     assert!(
@@ -518,7 +518,10 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     let m = Manifest::load(&work).unwrap();
     match &m.stages["mesh"].status {
         Status::Failed { reason, message } => {
-            assert!(reason.contains("OpenFOAM fatal error"), "{reason}");
+            assert!(
+                reason.ends_with("failed at t = 1: FOAM FATAL ERROR: bad mesh"),
+                "{reason}"
+            );
             assert!(message.contains("bad mesh"), "{message}");
         }
         other => panic!("{other:?}"),

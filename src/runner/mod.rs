@@ -205,10 +205,14 @@ pub enum RunError {
     },
     #[error("cannot create the log {path}: {source}")]
     Log { path: PathBuf, source: io::Error },
-    #[error("{label} failed: {reason}\n  log: {log}\n  last lines:\n{tail}")]
+    #[error("{label} failed{}: {reason}\n  log: {log}\n  last lines:\n{tail}",
+        where_(*last_time, *last_courant))]
     Failed {
         label: String,
         reason: Reason,
+        /// Last `Time =` seen and last maximum Courant number, when known.
+        last_time: Option<f64>,
+        last_courant: Option<f64>,
         log: PathBuf,
         tail: String,
     },
@@ -221,6 +225,15 @@ pub enum RunError {
         last_time: Option<f64>,
         log: PathBuf,
     },
+}
+
+/// ` at t = 0.35 (Courant max 812)`, or less when unknown.
+fn where_(t: Option<f64>, co: Option<f64>) -> String {
+    match (t, co) {
+        (Some(t), Some(c)) => format!(" at t = {t} (Courant max {c})"),
+        (Some(t), None) => format!(" at t = {t}"),
+        _ => String::new(),
+    }
 }
 
 /// A run that ended normally.
@@ -326,6 +339,7 @@ fn scan_loop(
         match scanner.line(text) {
             LineEvent::None => {}
             LineEvent::Time(t) => live.step(t),
+            LineEvent::Courant(c) => live.courant(c),
             LineEvent::Failure(f) => {
                 if summary.failure.is_none() {
                     let _ = failures.send(f.clone());
@@ -530,10 +544,22 @@ pub async fn supervise(
     let failed = |reason| RunError::Failed {
         label: job.label.clone(),
         reason,
+        last_time,
+        last_courant: live.last_courant(),
         log: log_path.clone(),
         tail: tail(),
     };
     if let Some(f) = summary.failure {
+        // Quote OpenFOAM's own message (the lines after the FATAL banner).
+        let f = match f {
+            Failure::FoamFatal(line) => Failure::FoamFatal(
+                log::tail(&log_path, 200)
+                    .ok()
+                    .and_then(|t| scan::fatal_message(&t))
+                    .unwrap_or(line),
+            ),
+            other => other,
+        };
         return Err(failed(Reason::Log(f)));
     }
     if cancelled {

@@ -11,6 +11,7 @@ use std::time::{Duration, Instant};
 pub struct Live {
     time_bits: AtomicU64,
     steps: AtomicU64,
+    courant_bits: AtomicU64,
 }
 
 impl Default for Live {
@@ -18,6 +19,7 @@ impl Default for Live {
         Self {
             time_bits: AtomicU64::new(f64::NAN.to_bits()),
             steps: AtomicU64::new(0),
+            courant_bits: AtomicU64::new(f64::NAN.to_bits()),
         }
     }
 }
@@ -32,6 +34,16 @@ impl Live {
     /// Latest simulated time seen, if any.
     pub fn time(&self) -> Option<f64> {
         Some(f64::from_bits(self.time_bits.load(Ordering::Relaxed))).filter(|t| !t.is_nan())
+    }
+
+    /// Record the latest maximum Courant number.
+    pub fn courant(&self, max: f64) {
+        self.courant_bits.store(max.to_bits(), Ordering::Relaxed);
+    }
+
+    /// Latest maximum Courant number seen, if any.
+    pub fn last_courant(&self) -> Option<f64> {
+        Some(f64::from_bits(self.courant_bits.load(Ordering::Relaxed))).filter(|c| !c.is_nan())
     }
 
     /// Number of `Time =` lines seen.

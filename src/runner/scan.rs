@@ -13,6 +13,8 @@ pub enum LineEvent {
     None,
     /// A new time step started at simulated time `t` (`Time = t`, optional unit suffix).
     Time(f64),
+    /// `Courant Number mean: .. max: X` within the limit.
+    Courant(f64),
     /// The line shows that the run failed.
     Failure(Failure),
 }
@@ -41,7 +43,8 @@ impl Failure {
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Failure::FoamFatal(l) => write!(f, "OpenFOAM fatal error: {l}"),
+            // The text itself says `FOAM FATAL [IO] ERROR: ...`.
+            Failure::FoamFatal(l) => write!(f, "{l}"),
             Failure::FloatingPoint(l) => write!(f, "floating point exception (sigFpe): {l}"),
             Failure::NotANumber(l) => write!(f, "NaN in solver output: {l}"),
             Failure::Courant { max, limit } => {
@@ -66,11 +69,13 @@ impl Scanner {
         if let Some(t) = parse_time_line(line) {
             return LineEvent::Time(t);
         }
-        if let Some(limit) = self.courant_limit
-            && let Some(max) = parse_courant_max(line)
-            && (max.is_nan() || max > limit)
-        {
-            return LineEvent::Failure(Failure::Courant { max, limit });
+        if let Some(max) = parse_courant_max(line) {
+            return match self.courant_limit {
+                Some(limit) if max.is_nan() || max > limit => {
+                    LineEvent::Failure(Failure::Courant { max, limit })
+                }
+                _ => LineEvent::Courant(max),
+            };
         }
         if line.contains("FOAM FATAL") {
             return LineEvent::Failure(Failure::FoamFatal(line.trim().to_string()));
@@ -146,7 +151,7 @@ mod tests {
     fn courant_max_and_limit() {
         let l = "Courant Number mean: 0.0123 max: 1.05";
         assert_eq!(parse_courant_max(l), Some(1.05));
-        assert_eq!(S.line(l), LineEvent::None);
+        assert_eq!(S.line(l), LineEvent::Courant(1.05));
         let l = "Courant Number mean: 3.2 max: 812.5";
         assert_eq!(
             S.line(l),
@@ -158,7 +163,7 @@ mod tests {
         let off = Scanner {
             courant_limit: None,
         };
-        assert_eq!(off.line(l), LineEvent::None);
+        assert_eq!(off.line(l), LineEvent::Courant(812.5));
     }
 
     #[test]
@@ -198,5 +203,53 @@ mod tests {
             S.line("smoothSolver:  Solving for Ux, Initial residual = 0.2, Final residual = 1e-6, No Iterations 3"),
             LineEvent::None
         );
+    }
+}
+
+/// The message of the last OpenFOAM fatal error in `text`: the `FOAM FATAL [IO] ERROR` line
+/// (without `-->`) joined with the lines after it up to the first blank line, e.g.
+/// `FOAM FATAL ERROR: cannot find file "0/p"`.
+pub fn fatal_message(text: &str) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let start = lines.iter().rposition(|l| l.contains("FOAM FATAL"))?;
+    let head = lines[start].trim().trim_start_matches("-->").trim();
+    let mut msg = head.trim_end_matches(':').trim().to_string();
+    msg.push(':');
+    let body: Vec<&str> = lines[start + 1..]
+        .iter()
+        .map(|l| l.trim())
+        .skip_while(|l| l.is_empty())
+        .take_while(|l| !l.is_empty() && !l.starts_with("From function"))
+        .collect();
+    if body.is_empty() {
+        msg.pop();
+    } else {
+        msg.push(' ');
+        msg.push_str(&body.join(" "));
+    }
+    Some(msg)
+}
+
+#[cfg(test)]
+mod fatal_tests {
+    use super::*;
+
+    #[test]
+    fn fatal_message_joins_the_lines_after_the_banner() {
+        let log = "Create time\n\n--> FOAM FATAL ERROR: \ncannot find file \"/c/0/p\"\n\n    From function Foam::read\n    in file a.C at line 3.\n\nFOAM exiting\n";
+        assert_eq!(
+            fatal_message(log).unwrap(),
+            "FOAM FATAL ERROR: cannot find file \"/c/0/p\""
+        );
+        let io = "--> FOAM FATAL IO ERROR: \nkeyword nu is undefined in dictionary \"t\"\n\nfile: t from line 1 to line 2.\n";
+        assert_eq!(
+            fatal_message(io).unwrap(),
+            "FOAM FATAL IO ERROR: keyword nu is undefined in dictionary \"t\""
+        );
+        assert_eq!(
+            fatal_message("--> FOAM FATAL ERROR:").unwrap(),
+            "FOAM FATAL ERROR"
+        );
+        assert_eq!(fatal_message("all good"), None);
     }
 }
