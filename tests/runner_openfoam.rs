@@ -156,11 +156,8 @@ async fn a_missing_field_is_a_foam_fatal_error_with_its_message() {
     .await
     .unwrap_err();
     match &e {
-        RunError::Failed {
-            reason: Reason::Log(Failure::FoamFatal(_)),
-            tail,
-            ..
-        } => {
+        RunError::Failed(f) if matches!(f.reason, Reason::Log(Failure::FoamFatal(_))) => {
+            let tail = &f.tail;
             assert!(
                 tail.contains("cannot find file") && tail.contains("0/p"),
                 "{tail}"

@@ -70,11 +70,9 @@ async fn failure_of(script: &str) -> (Reason, String, PathBuf, Duration) {
     let d = tempfile::tempdir().unwrap();
     let t = Instant::now();
     match supervise(&sh(d.path(), script), &quick(), &CancelToken::new()).await {
-        Err(RunError::Failed {
-            reason, tail, log, ..
-        }) => {
-            assert!(log.exists(), "log {} missing", log.display());
-            (reason, tail, log, t.elapsed())
+        Err(RunError::Failed(f)) => {
+            assert!(f.log.exists(), "log {} missing", f.log.display());
+            (f.reason, f.tail, f.log, t.elapsed())
         }
         other => panic!("expected a failure, got {other:?}"),
     }

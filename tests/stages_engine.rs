@@ -635,5 +635,5 @@ fn the_first_failing_case_stops_the_others() {
         "{:?}",
         r[0]
     );
-    assert!(matches!(r[1], Err(RunError::Failed { .. })), "{:?}", r[1]);
+    assert!(matches!(r[1], Err(RunError::Failed(_))), "{:?}", r[1]);
 }

@@ -205,17 +205,8 @@ pub enum RunError {
     },
     #[error("cannot create the log {path}: {source}")]
     Log { path: PathBuf, source: io::Error },
-    #[error("{label} failed{}: {reason}\n  log: {log}\n  last lines:\n{tail}",
-        where_(*last_time, *last_courant))]
-    Failed {
-        label: String,
-        reason: Reason,
-        /// Last `Time =` seen and last maximum Courant number, when known.
-        last_time: Option<f64>,
-        last_courant: Option<f64>,
-        log: PathBuf,
-        tail: String,
-    },
+    #[error(transparent)]
+    Failed(Box<FailedRun>),
     #[error("{label} cancelled ({}) at t = {}; log: {log}",
         if *graceful { "wrote and stopped" } else { "terminated" },
         last_time.map_or("?".to_string(), |t| t.to_string()))]
@@ -234,6 +225,21 @@ fn where_(t: Option<f64>, co: Option<f64>) -> String {
         (Some(t), None) => format!(" at t = {t}"),
         _ => String::new(),
     }
+}
+
+/// A failed run: why, when, where its log is and how the log ends.
+#[derive(Debug, thiserror::Error)]
+#[error("{label} failed{}: {reason}\n  log: {log}\n  last lines:\n{tail}",
+    where_(*last_time, *last_courant), log = log.display())]
+pub struct FailedRun {
+    pub label: String,
+    pub reason: Reason,
+    /// Last `Time =` seen and last maximum Courant number, when known.
+    pub last_time: Option<f64>,
+    pub last_courant: Option<f64>,
+    pub log: PathBuf,
+    /// The last [`Supervision::tail_lines`] lines of the log.
+    pub tail: String,
 }
 
 /// A run that ended normally.
@@ -541,13 +547,15 @@ pub async fn supervise(
     let status = status.map_err(spawn_err)?;
     let last_time = live.time();
     let tail = || log::tail(&log_path, sup.tail_lines).unwrap_or_default();
-    let failed = |reason| RunError::Failed {
-        label: job.label.clone(),
-        reason,
-        last_time,
-        last_courant: live.last_courant(),
-        log: log_path.clone(),
-        tail: tail(),
+    let failed = |reason| {
+        RunError::Failed(Box::new(FailedRun {
+            label: job.label.clone(),
+            reason,
+            last_time,
+            last_courant: live.last_courant(),
+            log: log_path.clone(),
+            tail: tail(),
+        }))
     };
     if let Some(f) = summary.failure {
         // Quote OpenFOAM's own message (the lines after the FATAL banner).
