@@ -526,6 +526,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
         }
         other => panic!("{other:?}"),
     }
+    assert_eq!(m.stages["mesh"].logs, [work.join("log/mesh/sh.1.log")]);
     assert!(!m.stages.contains_key("init"));
 }
 

@@ -46,6 +46,9 @@ pub struct StageRecord {
     /// What the stage produced (paths, summary numbers), for its dependents and for reports.
     #[serde(default)]
     pub outputs: Value,
+    /// Logs of the solvers this stage ran (newest attempt), in the order they ran.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub logs: Vec<PathBuf>,
 }
 
 /// The whole manifest.

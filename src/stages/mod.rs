@@ -218,6 +218,7 @@ pub struct StageContext<'a> {
     cancel: &'a CancelToken,
     supervision: &'a Supervision,
     budget: &'a CoreBudget,
+    logs: std::cell::RefCell<Vec<PathBuf>>,
 }
 
 impl StageContext<'_> {
@@ -244,16 +245,31 @@ impl StageContext<'_> {
 
     /// Run one job under supervision (waits for its cores in the budget).
     pub fn run_job(&self, job: &Job) -> Result<Finished, RunError> {
-        self.rt.block_on(async {
+        let r = self.rt.block_on(async {
             let _cores = self.budget.acquire(job.cores).await;
             runner::supervise(job, self.supervision, self.cancel).await
-        })
+        });
+        self.note_log(&r);
+        r
+    }
+
+    /// Remember the log of a run for the manifest.
+    fn note_log(&self, r: &Result<Finished, RunError>) {
+        let log = match r {
+            Ok(f) => Some(f.log.clone()),
+            Err(RunError::Failed(f)) => Some(f.log.clone()),
+            Err(RunError::Cancelled { log, .. }) if log.is_file() => Some(log.clone()),
+            Err(_) => None,
+        };
+        if let Some(l) = log {
+            self.logs.borrow_mut().push(l);
+        }
     }
 
     /// Run independent jobs concurrently within the core budget. The first failure cancels the
     /// others (they stop gracefully); results are in the order of `jobs`.
     pub fn run_jobs(&self, jobs: &[Job]) -> Vec<Result<Finished, RunError>> {
-        self.rt.block_on(async {
+        let results = self.rt.block_on(async {
             let local = CancelToken::new();
             let forward = {
                 let (parent, local) = (self.cancel.clone(), local.clone());
@@ -294,8 +310,12 @@ impl StageContext<'_> {
                 .into_iter()
                 .zip(jobs)
                 .map(|(r, job)| r.unwrap_or_else(|| Err(cancelled_before_start(job))))
-                .collect()
-        })
+                .collect::<Vec<_>>()
+        });
+        for r in &results {
+            self.note_log(r);
+        }
+        results
     }
 }
 
@@ -461,6 +481,7 @@ impl<'a> Engine<'a> {
                 ended: None,
                 seconds: None,
                 outputs: Value::Null,
+                logs: Vec::new(),
             };
             manifest.stages.insert(sp.name.clone(), record.clone());
             manifest.save(&self.work)?;
@@ -476,8 +497,11 @@ impl<'a> Engine<'a> {
                     cancel: &self.cancel,
                     supervision: &self.supervision,
                     budget: &self.budget,
+                    logs: Default::default(),
                 };
-                stage.run(&ctx)
+                let r = stage.run(&ctx);
+                record.logs = ctx.logs.take();
+                r
             };
             record.ended = Some(manifest::now_rfc3339());
             record.seconds = Some(t0.elapsed().as_secs_f64());
