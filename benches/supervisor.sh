@@ -19,6 +19,15 @@
 #
 # Requires: OpenFOAM at /usr/bin (Debian v1912), and the release example:
 #   cargo build --release --example supervise
+#
+# Results on the team's 2-vCPU VM (2026-12-14, 4000 steps = 44 000 log lines per run, the
+# machine shared with other CPU-bound jobs at load 4-6, so wall times scatter by +-30 %):
+#   supervisor CPU / solver CPU: 0.80-0.85 % (0.011 s vs 1.3 s; 0.002 s of it is start-up,
+#     ~0.1 us per scanned line: 2.2 M lines in 0.22 s)
+#   wall, median per-pair ratio supervised/shell: 0.995 (15 pairs), 1.098 (11 pairs);
+#   wall, ratio of the medians: 1.033, 0.908, 1.015 -- noise, not overhead, at that load.
+# This cavity prints ~34 000 lines per solver CPU-second, the worst case; the real morph
+# (pimpleFoam, 6.8k-118k cells) prints ~20 lines per 0.05-0.9 s step.
 set -eu
 
 write_case() {
@@ -125,9 +134,12 @@ sup_cpu=""
 kid_cpu=""
 pair_ratios=""
 last_shell=1
+last_sup=1
 i=1
 while [ "$i" -le "$runs" ]; do
-    for mode in shell sup; do
+    # ABBA order (shell first on odd runs, supervised first on even ones) cancels load drift.
+    if [ $((i % 2)) -eq 1 ]; then order="shell sup"; else order="sup shell"; fi
+    for mode in $order; do
         c=$tmp/$mode$i
         write_case "$c" "$steps"
         t0=$(now)
@@ -148,10 +160,11 @@ while [ "$i" -le "$runs" ]; do
             last_shell=$dt
         else
             sup_times="$sup_times $dt"
-            pair_ratios="$pair_ratios $(awk "BEGIN { printf \"%.4f\", $dt / $last_shell }")"
+            last_sup=$dt
         fi
         rm -rf "$c"
     done
+    pair_ratios="$pair_ratios $(awk "BEGIN { printf \"%.4f\", $last_sup / $last_shell }")"
     i=$((i + 1))
 done
 median() { echo "$@" | tr ' ' '\n' | grep . | sort -n | awk '{ a[NR] = $1 } END { if (NR % 2) print a[(NR + 1) / 2]; else print (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
