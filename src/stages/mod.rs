@@ -430,6 +430,11 @@ impl<'a> Engine<'a> {
 
     /// Run the plan: skip done stages, run the others in dependency order, explain each
     /// decision on `out`, stop at the first failure (its dependents do not run).
+    ///
+    /// Takes the work-directory lock for the whole run. Creates its own tokio runtime (2
+    /// workers), so call it from plain synchronous code, not from inside a runtime. With
+    /// `catch_signals`, Ctrl-C / SIGTERM cancel the run (solvers write and stop, a second
+    /// signal terminates them); the handlers stay installed for the rest of the process.
     pub fn run(&self, force: &[String], out: &mut dyn Write) -> Result<RunReport, EngineError> {
         let _lock = WorkLock::acquire(&self.work)?;
         let mut manifest = Manifest::load(&self.work)?;
