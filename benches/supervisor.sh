@@ -12,10 +12,22 @@
 #   (a) from the shell:    blockMesh > log 2>&1; icoFoam > log 2>&1
 #   (b) supervised:        target/release/examples/supervise CASE LOGDIR blockMesh icoFoam
 # (each in a fresh copy of the case, outside the timed region), and prints the wall times,
-# their medians and the ratio supervised / shell. Target: within 1 %.
+# their medians, the ratio of the medians and the median of the per-pair ratios (each pair runs
+# back to back, so it sees about the same machine load), target: within 1 %, and the supervisor's own
+# CPU time (getrusage of the supervise process) against its children's, which is insensitive to
+# other load on the machine.
 #
 # Requires: OpenFOAM at /usr/bin (Debian v1912), and the release example:
 #   cargo build --release --example supervise
+#
+# Results on the team's 2-vCPU VM (2026-12-14, 4000 steps = 44 000 log lines per run, the
+# machine shared with other CPU-bound jobs at load 4-6, so wall times scatter by +-30 %):
+#   supervisor CPU / solver CPU: 0.80-0.85 % (0.011 s vs 1.3 s; 0.002 s of it is start-up,
+#     ~0.1 us per scanned line: 2.2 M lines in 0.22 s)
+#   wall, median per-pair ratio supervised/shell: 0.995 (15 pairs), 1.098 (11 pairs);
+#   wall, ratio of the medians: 1.033, 0.908, 1.015 -- noise, not overhead, at that load.
+# This cavity prints ~34 000 lines per solver CPU-second, the worst case; the real morph
+# (pimpleFoam, 6.8k-118k cells) prints ~20 lines per 0.05-0.9 s step.
 set -eu
 
 write_case() {
@@ -118,23 +130,41 @@ trap 'rm -rf "$tmp"' EXIT
 now() { date +%s.%N; }
 shell_times=""
 sup_times=""
+sup_cpu=""
+kid_cpu=""
+pair_ratios=""
+last_shell=1
+last_sup=1
 i=1
 while [ "$i" -le "$runs" ]; do
-    for mode in shell sup; do
+    # ABBA order (shell first on odd runs, supervised first on even ones) cancels load drift.
+    if [ $((i % 2)) -eq 1 ]; then order="shell sup"; else order="sup shell"; fi
+    for mode in $order; do
         c=$tmp/$mode$i
         write_case "$c" "$steps"
         t0=$(now)
         if [ $mode = shell ]; then
             (cd "$c" && blockMesh > log.blockMesh 2>&1 && icoFoam > log.icoFoam 2>&1)
         else
-            "$sup" "$c" "$c/log" blockMesh icoFoam
+            "$sup" "$c" "$c/log" blockMesh icoFoam 2> "$tmp/sup.err"
+            cpu=$(sed -n 's/^supervisor CPU \([0-9.]*\) s.*children CPU \([0-9.]*\) s$/\1 \2/p' "$tmp/sup.err")
+            echo "  supervisor CPU / solver CPU: $cpu"
+            sup_cpu="$sup_cpu ${cpu%% *}"
+            kid_cpu="$kid_cpu ${cpu##* }"
         fi
         t1=$(now)
         dt=$(awk "BEGIN { printf \"%.3f\", $t1 - $t0 }")
         echo "run $i $mode: $dt s"
-        if [ $mode = shell ]; then shell_times="$shell_times $dt"; else sup_times="$sup_times $dt"; fi
+        if [ $mode = shell ]; then
+            shell_times="$shell_times $dt"
+            last_shell=$dt
+        else
+            sup_times="$sup_times $dt"
+            last_sup=$dt
+        fi
         rm -rf "$c"
     done
+    pair_ratios="$pair_ratios $(awk "BEGIN { printf \"%.4f\", $last_sup / $last_shell }")"
     i=$((i + 1))
 done
 median() { echo "$@" | tr ' ' '\n' | grep . | sort -n | awk '{ a[NR] = $1 } END { if (NR % 2) print a[(NR + 1) / 2]; else print (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
@@ -144,4 +174,9 @@ lines=$(awk "BEGIN { print $steps * 10 }")
 echo "steps per run: $steps (about $lines log lines)"
 echo "median shell:      $ms s"
 echo "median supervised: $mp s"
-awk "BEGIN { printf \"ratio supervised/shell: %.4f (%+.2f %%)\n\", $mp / $ms, 100 * ($mp / $ms - 1) }"
+mc=$(median $sup_cpu)
+mk=$(median $kid_cpu)
+echo "median supervisor CPU: $mc s, median solver CPU: $mk s"
+awk "BEGIN { printf \"supervisor CPU / solver CPU: %.2f %%\\n\", 100 * $mc / $mk }"
+echo "median of the per-pair ratios supervised/shell: $(median $pair_ratios)"
+awk "BEGIN { printf \"ratio of the medians supervised/shell: %.4f (%+.2f %%)\n\", $mp / $ms, 100 * ($mp / $ms - 1) }"

@@ -59,6 +59,8 @@ async fn blockmesh_and_icofoam_run_to_the_end() {
     let case = cavity(d.path(), 200);
     let b = run_ok(&job("blockMesh", &[], &case)).await;
     assert_eq!(b.steps, 0);
+    let blog = std::fs::read_to_string(&b.log).unwrap();
+    assert!(!blog.contains("PWD is invalid"), "{blog:.1500}");
     let f = run_ok(&job("icoFoam", &[], &case).end_time(1.0)).await;
     // 200 steps of dt = 0.005 end at t = 1.
     assert_eq!(f.steps, 200);
@@ -154,16 +156,19 @@ async fn a_missing_field_is_a_foam_fatal_error_with_its_message() {
     .await
     .unwrap_err();
     match &e {
-        RunError::Failed {
-            reason: Reason::Log(Failure::FoamFatal(_)),
-            tail,
-            ..
-        } => {
+        RunError::Failed(f) if matches!(f.reason, Reason::Log(Failure::FoamFatal(_))) => {
+            let tail = &f.tail;
             assert!(
                 tail.contains("cannot find file") && tail.contains("0/p"),
                 "{tail}"
             );
             assert!(tail.contains("FOAM exiting"), "{tail}");
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with("icoFoam failed: FOAM FATAL ERROR: cannot find file \""),
+                "{msg}"
+            );
+            assert!(msg.lines().next().unwrap().ends_with("0/p\""), "{msg}");
         }
         other => panic!("{other:?}"),
     }
@@ -192,4 +197,95 @@ async fn two_mpi_ranks() {
     let log = std::fs::read_to_string(&f.log).unwrap();
     assert!(log.contains("nProcs : 2"), "{log:.1500}");
     assert!(log.contains("Finalising parallel run"));
+}
+
+/// Live (non-zombie) processes whose working directory is `case`.
+fn processes_in(case: &Path) -> Vec<(i32, String)> {
+    let case = case.canonicalize().unwrap();
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(pid) = e.file_name().to_string_lossy().parse::<i32>() else {
+            continue;
+        };
+        let Ok(cwd) = std::fs::read_link(e.path().join("cwd")) else {
+            continue;
+        };
+        let stat = std::fs::read_to_string(e.path().join("stat")).unwrap_or_default();
+        let zombie = stat
+            .rsplit(')')
+            .next()
+            .and_then(|r| r.split_whitespace().next())
+            == Some("Z");
+        if cwd == case && !zombie {
+            let comm = std::fs::read_to_string(e.path().join("comm")).unwrap_or_default();
+            out.push((pid, comm.trim().to_string()));
+        }
+    }
+    out
+}
+
+#[tokio::test]
+async fn cancelling_an_mpi_run_stops_every_rank_gracefully() {
+    if !have("icoFoam") || !have("decomposePar") || !Path::new("/usr/bin/mpirun").exists() {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = cavity(d.path(), 100_000);
+    std::fs::write(
+        case.join("system/decomposeParDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
+         numberOfSubdomains 2;\nmethod simple;\nsimpleCoeffs { n (2 1 1); delta 0.001; }\n",
+    )
+    .unwrap();
+    run_ok(&job("blockMesh", &[], &case)).await;
+    run_ok(&job("decomposePar", &[], &case)).await;
+    let cancel = CancelToken::new();
+    let (c2, case2) = (cancel.clone(), case.clone());
+    let watcher = tokio::spawn(async move {
+        tokio::time::sleep(Duration::from_millis(1500)).await;
+        let ranks: Vec<_> = processes_in(&case2)
+            .into_iter()
+            .filter(|(_, c)| c == "icoFoam")
+            .collect();
+        c2.cancel();
+        ranks
+    });
+    let r = supervise(
+        &job("icoFoam", &[], &case).mpi(2),
+        &Supervision::default(),
+        &cancel,
+    )
+    .await;
+    let ranks = watcher.await.unwrap();
+    assert_eq!(ranks.len(), 2, "two ranks were running: {ranks:?}");
+    match r {
+        Err(RunError::Cancelled { graceful: true, .. }) => {}
+        other => panic!("expected a graceful stop, got {other:?}"),
+    }
+    // Both ranks wrote the stop time.
+    for p in ["processor0", "processor1"] {
+        assert!(
+            !time_dirs(&case.join(p)).is_empty(),
+            "{p} wrote no time directory"
+        );
+    }
+    let left = processes_in(&case);
+    assert!(left.is_empty(), "processes left behind: {left:?}");
+}
+
+#[test]
+fn detects_the_installed_openfoam() {
+    if !have("foamDictionary") {
+        return;
+    }
+    let env = vec![
+        (
+            "WM_PROJECT_DIR".to_string(),
+            "/usr/share/openfoam".to_string(),
+        ),
+        ("PATH".to_string(), "/usr/bin:/bin".to_string()),
+    ];
+    let v = pipeline::runner::detect_openfoam_version("foamDictionary", &env).unwrap();
+    // Debian bookworm ships ESI OpenFOAM v1912 (1912.200626).
+    assert_eq!(v, "openfoam.com 1912, build (patch=200626)");
 }

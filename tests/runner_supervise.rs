@@ -70,11 +70,9 @@ async fn failure_of(script: &str) -> (Reason, String, PathBuf, Duration) {
     let d = tempfile::tempdir().unwrap();
     let t = Instant::now();
     match supervise(&sh(d.path(), script), &quick(), &CancelToken::new()).await {
-        Err(RunError::Failed {
-            reason, tail, log, ..
-        }) => {
-            assert!(log.exists(), "log {} missing", log.display());
-            (reason, tail, log, t.elapsed())
+        Err(RunError::Failed(f)) => {
+            assert!(f.log.exists(), "log {} missing", f.log.display());
+            (f.reason, f.tail, f.log, t.elapsed())
         }
         other => panic!("expected a failure, got {other:?}"),
     }
@@ -128,9 +126,11 @@ async fn foam_fatal_error_is_reported_with_its_message() {
          echo; echo '    From function Foam::IFstream'; echo 'FOAM exiting'; exit 1",
     )
     .await;
-    assert!(
-        matches!(reason, Reason::Log(Failure::FoamFatal(_))),
-        "{reason:?}"
+    assert_eq!(
+        reason,
+        Reason::Log(Failure::FoamFatal(
+            "FOAM FATAL ERROR: cannot find file \"0/U\"".into()
+        ))
     );
     // The solver was allowed to finish writing its message.
     assert!(
@@ -218,7 +218,7 @@ async fn error_message_names_reason_log_and_tail() {
     .await
     .unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("test/fake failed: exit code 2"), "{msg}");
+    assert!(msg.starts_with("test/fake failed: exit code 2\n"), "{msg}");
     assert!(
         msg.contains("log/test/sh.1.log") && msg.contains("hello"),
         "{msg}"
@@ -311,6 +311,42 @@ async fn escalates_to_sigkill_and_leaves_no_orphan() {
 }
 
 #[tokio::test]
+async fn a_second_cancel_skips_the_graceful_wait() {
+    let d = tempfile::tempdir().unwrap();
+    // Ignores USR1 (never stops gracefully) but dies on TERM.
+    let script =
+        "trap '' USR1; echo $$ > self.pid; while true; do echo 'Time = 1'; sleep 0.1; done";
+    let job = sh(d.path(), script);
+    let cancel = CancelToken::new();
+    let (c2, dir) = (cancel.clone(), d.path().to_path_buf());
+    tokio::spawn(async move {
+        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
+            .await
+            .unwrap();
+        c2.cancel();
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        c2.cancel();
+    });
+    let sup = Supervision {
+        stop_grace: Duration::from_secs(60),
+        ..quick()
+    };
+    let t = Instant::now();
+    let r = supervise(&job, &sup, &cancel).await;
+    assert!(
+        matches!(
+            r,
+            Err(RunError::Cancelled {
+                graceful: false,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+}
+
+#[tokio::test]
 async fn grandchild_left_behind_by_a_finished_solver_is_killed() {
     let d = tempfile::tempdir().unwrap();
     let script = "sleep 300 & echo $! > child.pid; echo done";
@@ -384,4 +420,59 @@ async fn missing_program_is_a_spawn_error() {
         .unwrap_err();
     assert!(matches!(e, RunError::Spawn { .. }), "{e:?}");
     assert!(e.to_string().contains("/nonexistent/simpleFoam"));
+}
+
+// ---- The supervising process itself dies (SIGKILL): the test binary re-runs itself. ----
+
+const CHILD: &str = "PIPELINE_RUNNER_TEST_CHILD";
+
+/// Child-process mode: supervise a fake solver that ignores USR1/TERM; a no-op normally.
+#[test]
+fn child_entry() {
+    let Ok(dir) = std::env::var(CHILD) else {
+        return;
+    };
+    let dir = PathBuf::from(dir);
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let script =
+        "trap '' USR1 TERM; echo $$ > solver.pid; while true; do echo 'Time = 1'; sleep 0.1; done";
+    let _ = rt.block_on(supervise(&sh(&dir, script), &quick(), &CancelToken::new()));
+}
+
+#[test]
+fn sigkill_of_the_supervisor_takes_the_solver_with_it() {
+    let d = tempfile::tempdir().unwrap();
+    let mut sup = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "child_entry", "--nocapture", "--test-threads=1"])
+        .env(CHILD, d.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let solver = read_pid(&d.path().join("solver.pid"));
+    assert!(alive(solver));
+    sup.kill().unwrap(); // SIGKILL: no destructor runs in the supervisor
+    sup.wait().unwrap();
+    assert!(
+        wait_gone(solver),
+        "solver {solver} outlived its SIGKILLed supervisor"
+    );
+}
+
+#[tokio::test]
+async fn a_divergence_is_reported_with_time_and_last_courant_number() {
+    let d = tempfile::tempdir().unwrap();
+    let script = "for t in 0.1 0.2 0.3; do echo \"Courant Number mean: 0.5 max: 4$t\"; echo \"Time = $t\"; done; \
+                  echo '#1  Foam::sigFpe::sigHandler(int) at ??:?'; kill -FPE $$";
+    let e = supervise(&sh(d.path(), script), &quick(), &CancelToken::new())
+        .await
+        .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with("test/fake failed at t = 0.3 (Courant max 40.3): floating point exception"),
+        "{msg}"
+    );
 }

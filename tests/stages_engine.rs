@@ -94,6 +94,11 @@ fn chain<'a>(
                 })?;
                 Ok(json!({"file": f}))
             });
+            let s = s.with_check(|out, _| match out["file"].as_str() {
+                Some(f) if Path::new(f).exists() => Ok(()),
+                Some(f) => Err(format!("{f} was deleted")),
+                None => Err("no output file recorded".into()),
+            });
             if name == "mesh" {
                 s.with_template("snappyHexMeshDict", "castellatedMesh true;\n")
             } else {
@@ -307,6 +312,23 @@ fn a_failure_stops_downstream_and_the_run_resumes_after_the_fix() {
 }
 
 #[test]
+fn a_deleted_output_reruns_its_stage_and_dependents() {
+    let d = tempfile::tempdir().unwrap();
+    let s = spec();
+    run(&s, d.path(), &[], None).2.unwrap();
+    let f = d.path().join("slopes.out");
+    std::fs::remove_file(&f).unwrap();
+    let st = status(&s, d.path());
+    assert_eq!(
+        st[6].1.to_string(),
+        format!("outputs missing: {} was deleted", f.display())
+    );
+    let (ran, _, r) = run(&s, d.path(), &[], None);
+    r.unwrap();
+    assert_eq!(ran, ["slopes", "flutter", "report"]);
+}
+
+#[test]
 fn graph_errors() {
     let ok = |_: &pipeline::stages::StageContext| Ok(json!({}));
     let d = tempfile::tempdir().unwrap();
@@ -411,7 +433,13 @@ fn the_lock_refuses_a_second_process_and_names_it() {
         "{msg}"
     );
     assert!(ran.borrow().is_empty());
-    assert_eq!(e.status().unwrap().running.unwrap().pid, Some(child.id()));
+    let st = e.status().unwrap();
+    assert_eq!(st.running.as_ref().unwrap().pid, Some(child.id()));
+    assert!(
+        st.to_string()
+            .starts_with(&format!("a run is active: PID {} on ", child.id())),
+        "{st}"
+    );
     assert!(
         pipeline::stages::clean(d.path()).is_err(),
         "clean must refuse while locked"
@@ -480,7 +508,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     let err = e.run(&[], &mut std::io::sink()).unwrap_err();
     let msg = err.to_string();
     assert!(
-        msg.contains("stage mesh failed: mesh/sh failed: OpenFOAM fatal error"),
+        msg.contains("stage mesh failed: mesh/sh failed at t = 1: FOAM FATAL ERROR: bad mesh"),
         "{msg}"
     );
     assert!(
@@ -490,11 +518,15 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     let m = Manifest::load(&work).unwrap();
     match &m.stages["mesh"].status {
         Status::Failed { reason, message } => {
-            assert!(reason.contains("OpenFOAM fatal error"), "{reason}");
+            assert!(
+                reason.ends_with("failed at t = 1: FOAM FATAL ERROR: bad mesh"),
+                "{reason}"
+            );
             assert!(message.contains("bad mesh"), "{message}");
         }
         other => panic!("{other:?}"),
     }
+    assert_eq!(m.stages["mesh"].logs, [work.join("log/mesh/sh.1.log")]);
     assert!(!m.stages.contains_key("init"));
 }
 
@@ -525,6 +557,12 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     );
     let m = Manifest::load(&work).unwrap();
     assert_eq!(m.stages["morph"].status, Status::Cancelled);
+    let st = e.status().unwrap();
+    assert_eq!(st.plan.stages[0].decision, Decision::Cancelled);
+    assert_eq!(
+        st.to_string(),
+        "morph: cancelled (resumes)\nsettle: pending\n"
+    );
     assert!(!m.stages.contains_key("settle"));
     let log = std::fs::read_to_string(work.join("log/morph/sh.1.log")).unwrap();
     assert!(log.ends_with("stopping\n"), "{log}");
@@ -598,5 +636,5 @@ fn the_first_failing_case_stops_the_others() {
         "{:?}",
         r[0]
     );
-    assert!(matches!(r[1], Err(RunError::Failed { .. })), "{:?}", r[1]);
+    assert!(matches!(r[1], Err(RunError::Failed(_))), "{:?}", r[1]);
 }

@@ -7,18 +7,35 @@
 //! the solver's own writes cost what they cost under a shell redirection), and stops the whole
 //! group on cancellation:
 //! SIGUSR1 (OpenFOAM's `stopAtWriteNowSignal 10`: write the current time and stop), then SIGTERM
-//! after a grace period, then SIGKILL. Dropping the supervising future kills the group too.
+//! after a grace period, then SIGKILL. Dropping the supervising future kills the group too, and
+//! the child gets SIGKILL if the supervising process itself dies (`PR_SET_PDEATHSIG`; Linux
+//! delivers it when the *thread* that spawned the child exits, so supervise from the main
+//! thread or from runtime worker threads, not from short-lived threads).
+//!
+//! Because every child has its own process group, a Ctrl-C at the terminal reaches only the
+//! pipeline (the terminal signals its foreground group), which then asks each solver to write
+//! and stop ([`cancel_on_signals`]; a second Ctrl-C terminates them without waiting).
+//!
+//! Cost: the scanner handles about 10 million log lines per CPU-second (2.2 M icoFoam lines,
+//! 145 MB, in 0.22 s CPU, release build), i.e. ~0.3 % of icoFoam's own CPU on a 20x20 cavity
+//! that prints about 34 000 lines per CPU-second; see `benches/supervisor.sh`.
+//!
+//! MPI: Open MPI puts every rank in its own process group, so the group signals reach `mpirun`
+//! only; `mpirun` forwards SIGUSR1/SIGTERM to its ranks, and the ranks exit by themselves when
+//! `mpirun` is killed (checked with v1912 and Open MPI 4.1).
 
 pub mod cancel;
 pub mod log;
 pub mod mpi;
 pub mod progress;
 pub mod scan;
+pub mod version;
 
 pub use cancel::{CancelToken, cancel_on_signals};
 pub use mpi::{CoreBudget, mpi_command, running_as_root};
 pub use progress::{Live, ProgressHub};
 pub use scan::{Failure, LineEvent, Scanner};
+pub use version::detect_version as detect_openfoam_version;
 
 use std::fmt;
 use std::fs::File;
@@ -188,13 +205,8 @@ pub enum RunError {
     },
     #[error("cannot create the log {path}: {source}")]
     Log { path: PathBuf, source: io::Error },
-    #[error("{label} failed: {reason}\n  log: {log}\n  last lines:\n{tail}")]
-    Failed {
-        label: String,
-        reason: Reason,
-        log: PathBuf,
-        tail: String,
-    },
+    #[error(transparent)]
+    Failed(Box<FailedRun>),
     #[error("{label} cancelled ({}) at t = {}; log: {log}",
         if *graceful { "wrote and stopped" } else { "terminated" },
         last_time.map_or("?".to_string(), |t| t.to_string()))]
@@ -204,6 +216,30 @@ pub enum RunError {
         last_time: Option<f64>,
         log: PathBuf,
     },
+}
+
+/// ` at t = 0.35 (Courant max 812)`, or less when unknown.
+fn where_(t: Option<f64>, co: Option<f64>) -> String {
+    match (t, co) {
+        (Some(t), Some(c)) => format!(" at t = {t} (Courant max {c})"),
+        (Some(t), None) => format!(" at t = {t}"),
+        _ => String::new(),
+    }
+}
+
+/// A failed run: why, when, where its log is and how the log ends.
+#[derive(Debug, thiserror::Error)]
+#[error("{label} failed{}: {reason}\n  log: {log}\n  last lines:\n{tail}",
+    where_(*last_time, *last_courant), log = log.display())]
+pub struct FailedRun {
+    pub label: String,
+    pub reason: Reason,
+    /// Last `Time =` seen and last maximum Courant number, when known.
+    pub last_time: Option<f64>,
+    pub last_courant: Option<f64>,
+    pub log: PathBuf,
+    /// The last [`Supervision::tail_lines`] lines of the log.
+    pub tail: String,
 }
 
 /// A run that ended normally.
@@ -230,6 +266,31 @@ impl Drop for GroupGuard {
             signal_group(self.pgid, libc::SIGKILL);
         }
     }
+}
+
+/// In the forked child: get SIGKILL when the supervising process dies, even by SIGKILL
+/// (`PR_SET_PDEATHSIG`; mpirun's ranks then exit on their own when mpirun dies). Fails if the
+/// parent is already gone.
+fn die_with_parent(parent: libc::pid_t) -> io::Result<()> {
+    // SAFETY: prctl and getppid are async-signal-safe syscalls without memory arguments.
+    unsafe {
+        if libc::prctl(
+            libc::PR_SET_PDEATHSIG,
+            libc::SIGKILL as libc::c_ulong,
+            0,
+            0,
+            0,
+        ) != 0
+        {
+            return Err(io::Error::last_os_error());
+        }
+        if libc::getppid() != parent {
+            return Err(io::Error::other(
+                "the supervisor exited before the solver started",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// kill(-pgid, sig); ESRCH (nobody left) is fine.
@@ -284,6 +345,7 @@ fn scan_loop(
         match scanner.line(text) {
             LineEvent::None => {}
             LineEvent::Time(t) => live.step(t),
+            LineEvent::Courant(c) => live.courant(c),
             LineEvent::Failure(f) => {
                 if summary.failure.is_none() {
                     let _ = failures.send(f.clone());
@@ -375,13 +437,24 @@ pub async fn supervise(
     let mut cmd = tokio::process::Command::new(&job.program);
     cmd.args(&job.args)
         .env_clear()
-        .envs(job.env.iter().map(|(k, v)| (k, v)))
-        .current_dir(&job.cwd)
+        .envs(job.env.iter().map(|(k, v)| (k, v)));
+    // OpenFOAM warns "PWD is invalid" without a PWD matching the working directory.
+    if !job.env.iter().any(|(k, _)| k == "PWD")
+        && let Ok(abs) = std::path::absolute(&job.cwd)
+    {
+        cmd.env("PWD", abs);
+    }
+    cmd.current_dir(&job.cwd)
         .stdin(Stdio::null())
         .stdout(Stdio::from(out))
         .stderr(Stdio::from(log_file))
         .process_group(0)
         .kill_on_drop(true);
+    let parent = std::process::id() as libc::pid_t;
+    // SAFETY: the closure runs between fork and exec and only makes async-signal-safe calls.
+    unsafe {
+        cmd.pre_exec(move || die_with_parent(parent));
+    }
     let spawned = cmd.spawn();
     drop(cmd); // closes the parent's copies of the log's write descriptors
     let mut child = spawned.map_err(spawn_err)?;
@@ -441,6 +514,12 @@ pub async fn supervise(
                     deadline = tokio::time::Instant::now() + sup.stop_grace;
                 }
             }
+            _ = cancel.escalated(), if cancelled && phase == Phase::Graceful => {
+                // A second Ctrl-C: do not wait for the graceful stop.
+                signal_group(pid, libc::SIGTERM);
+                phase = Phase::Term;
+                deadline = tokio::time::Instant::now() + sup.term_grace;
+            }
             _ = tokio::time::sleep_until(deadline), if phase != Phase::Running && phase != Phase::Kill => {
                 if phase == Phase::Graceful {
                     signal_group(pid, libc::SIGTERM);
@@ -468,13 +547,27 @@ pub async fn supervise(
     let status = status.map_err(spawn_err)?;
     let last_time = live.time();
     let tail = || log::tail(&log_path, sup.tail_lines).unwrap_or_default();
-    let failed = |reason| RunError::Failed {
-        label: job.label.clone(),
-        reason,
-        log: log_path.clone(),
-        tail: tail(),
+    let failed = |reason| {
+        RunError::Failed(Box::new(FailedRun {
+            label: job.label.clone(),
+            reason,
+            last_time,
+            last_courant: live.last_courant(),
+            log: log_path.clone(),
+            tail: tail(),
+        }))
     };
     if let Some(f) = summary.failure {
+        // Quote OpenFOAM's own message (the lines after the FATAL banner).
+        let f = match f {
+            Failure::FoamFatal(line) => Failure::FoamFatal(
+                log::tail(&log_path, 200)
+                    .ok()
+                    .and_then(|t| scan::fatal_message(&t))
+                    .unwrap_or(line),
+            ),
+            other => other,
+        };
         return Err(failed(Reason::Log(f)));
     }
     if cancelled {

@@ -11,6 +11,7 @@ use std::time::{Duration, Instant};
 pub struct Live {
     time_bits: AtomicU64,
     steps: AtomicU64,
+    courant_bits: AtomicU64,
 }
 
 impl Default for Live {
@@ -18,6 +19,7 @@ impl Default for Live {
         Self {
             time_bits: AtomicU64::new(f64::NAN.to_bits()),
             steps: AtomicU64::new(0),
+            courant_bits: AtomicU64::new(f64::NAN.to_bits()),
         }
     }
 }
@@ -32,6 +34,16 @@ impl Live {
     /// Latest simulated time seen, if any.
     pub fn time(&self) -> Option<f64> {
         Some(f64::from_bits(self.time_bits.load(Ordering::Relaxed))).filter(|t| !t.is_nan())
+    }
+
+    /// Record the latest maximum Courant number.
+    pub fn courant(&self, max: f64) {
+        self.courant_bits.store(max.to_bits(), Ordering::Relaxed);
+    }
+
+    /// Latest maximum Courant number seen, if any.
+    pub fn last_courant(&self) -> Option<f64> {
+        Some(f64::from_bits(self.courant_bits.load(Ordering::Relaxed))).filter(|c| !c.is_nan())
     }
 
     /// Number of `Time =` lines seen.
@@ -100,6 +112,18 @@ impl ProgressHub {
         }
     }
 
+    /// Print a line without tearing the bars (through indicatif when bars are shown).
+    pub fn println(&self, line: &str) {
+        match self {
+            ProgressHub::Bars(mp) => {
+                if mp.println(line).is_err() {
+                    eprintln!("{line}");
+                }
+            }
+            _ => eprintln!("{line}"),
+        }
+    }
+
     /// How often the supervisor should sample the live state.
     pub fn tick(&self) -> Duration {
         match self {
@@ -114,7 +138,14 @@ impl ProgressHub {
         let bar = match self {
             ProgressHub::Bars(mp) => {
                 let bar = mp.add(ProgressBar::new(1000));
-                let style = ProgressStyle::with_template("{prefix:>24} [{bar:30}] {msg}")
+                // A bar when the end time is known, a spinner otherwise; short enough for 80
+                // columns.
+                let template = if end.is_some() {
+                    "{prefix} [{bar:20}] {msg}"
+                } else {
+                    "{prefix} {spinner} {msg}"
+                };
+                let style = ProgressStyle::with_template(template)
                     .unwrap_or_else(|_| ProgressStyle::default_bar())
                     .progress_chars("=> ");
                 bar.set_style(style);
@@ -211,6 +242,15 @@ mod tests {
             "t = 0.2 / 0.8 (25.0 %), 40.0 steps/s, ETA 15s"
         );
         assert_eq!(summary(None, Some(0.8), None, None), "starting");
+    }
+
+    #[test]
+    fn tracker_reports_fraction_of_end_time() {
+        let live = Live::default();
+        let mut t = ProgressHub::Off.track("morph/pimpleFoam", Some(0.8));
+        assert_eq!(t.sample(&live), "starting");
+        live.step(0.2);
+        assert_eq!(t.sample(&live), "t = 0.2 / 0.8 (25.0 %)");
     }
 
     #[test]

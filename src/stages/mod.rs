@@ -6,6 +6,30 @@
 //! Concrete stages implement [`Stage`] (or use [`FnStage`]). A stage's `run` gets a
 //! [`StageContext`] that runs supervised solvers ([`StageContext::run_job`],
 //! [`StageContext::run_jobs`] for concurrent cases within the core budget).
+//!
+//! Work directory layout: `manifest.json` (one record per stage: fingerprint, per-key input
+//! hashes, status, start/end time, outputs), `.lock` (holder PID, host, start time),
+//! `log/<stage>/<app>.N.log` (+ `<app>.latest.log`). A stage's record is written `running` when
+//! it starts and `done` only after its `run` returned, i.e. after its outputs are complete; a
+//! crash in between leaves `running`, which the planner reports as interrupted and reruns.
+//!
+//! ```no_run
+//! use pipeline::stages::{Engine, FnStage, Stage, Versions};
+//! use serde_json::json;
+//!
+//! let mesh = FnStage::new("mesh", &[], json!({"cfd": {"mesh": {"surface_level": 3}}}), |ctx| {
+//!     let job = ctx.job("blockMesh", &[], &ctx.work.join("case")).end_time(0.0);
+//!     let done = ctx.run_job(&job)?;
+//!     Ok(json!({"log": done.log}))
+//! })
+//! .with_template("blockMeshDict", "...template text...");
+//! let flutter = FnStage::new("flutter", &["mesh"], json!({"flutter": {"n": 100}}), |_| Ok(json!({})));
+//! let stages: Vec<&dyn Stage> = vec![&mesh, &flutter];
+//! let versions = Versions { program: env!("CARGO_PKG_VERSION").into(), openfoam: "openfoam.com v1912".into() };
+//! let engine = Engine::new(stages, std::path::Path::new("work"), versions).unwrap();
+//! print!("{}", engine.status().unwrap()); // `pipeline status`
+//! engine.run(&["mesh".to_string()], &mut std::io::stderr()).unwrap(); // `pipeline run --force mesh`
+//! ```
 
 pub mod fingerprint;
 pub mod lock;
@@ -42,9 +66,15 @@ pub trait Stage {
     }
     /// Do the work. Return only when the outputs are complete.
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError>;
+    /// Whether the recorded outputs of a done stage are still there (e.g. its case directory
+    /// was not deleted); `Err(what is missing)` makes the stage rerun.
+    fn check_outputs(&self, _outputs: &Outputs, _work: &Path) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 type RunFn<'a> = Box<dyn Fn(&StageContext) -> Result<Outputs, StageError> + 'a>;
+type CheckFn<'a> = Box<dyn Fn(&Outputs, &Path) -> Result<(), String> + 'a>;
 
 /// A stage made of a name, dependencies, inputs and a closure.
 pub struct FnStage<'a> {
@@ -53,6 +83,7 @@ pub struct FnStage<'a> {
     pub inputs: Value,
     pub templates: Vec<(String, String)>,
     run: RunFn<'a>,
+    check: Option<CheckFn<'a>>,
 }
 
 impl<'a> FnStage<'a> {
@@ -68,7 +99,17 @@ impl<'a> FnStage<'a> {
             inputs,
             templates: Vec::new(),
             run: Box::new(run),
+            check: None,
         }
+    }
+
+    /// Check that a done stage's outputs still exist (see [`Stage::check_outputs`]).
+    pub fn with_check(
+        mut self,
+        check: impl Fn(&Outputs, &Path) -> Result<(), String> + 'a,
+    ) -> Self {
+        self.check = Some(Box::new(check));
+        self
     }
 
     pub fn with_template(mut self, name: &str, text: &str) -> Self {
@@ -92,6 +133,9 @@ impl Stage for FnStage<'_> {
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         (self.run)(ctx)
+    }
+    fn check_outputs(&self, outputs: &Outputs, work: &Path) -> Result<(), String> {
+        self.check.as_ref().map_or(Ok(()), |c| c(outputs, work))
     }
 }
 
@@ -174,6 +218,7 @@ pub struct StageContext<'a> {
     cancel: &'a CancelToken,
     supervision: &'a Supervision,
     budget: &'a CoreBudget,
+    logs: std::cell::RefCell<Vec<PathBuf>>,
 }
 
 impl StageContext<'_> {
@@ -200,16 +245,31 @@ impl StageContext<'_> {
 
     /// Run one job under supervision (waits for its cores in the budget).
     pub fn run_job(&self, job: &Job) -> Result<Finished, RunError> {
-        self.rt.block_on(async {
+        let r = self.rt.block_on(async {
             let _cores = self.budget.acquire(job.cores).await;
             runner::supervise(job, self.supervision, self.cancel).await
-        })
+        });
+        self.note_log(&r);
+        r
+    }
+
+    /// Remember the log of a run for the manifest.
+    fn note_log(&self, r: &Result<Finished, RunError>) {
+        let log = match r {
+            Ok(f) => Some(f.log.clone()),
+            Err(RunError::Failed(f)) => Some(f.log.clone()),
+            Err(RunError::Cancelled { log, .. }) if log.is_file() => Some(log.clone()),
+            Err(_) => None,
+        };
+        if let Some(l) = log {
+            self.logs.borrow_mut().push(l);
+        }
     }
 
     /// Run independent jobs concurrently within the core budget. The first failure cancels the
     /// others (they stop gracefully); results are in the order of `jobs`.
     pub fn run_jobs(&self, jobs: &[Job]) -> Vec<Result<Finished, RunError>> {
-        self.rt.block_on(async {
+        let results = self.rt.block_on(async {
             let local = CancelToken::new();
             let forward = {
                 let (parent, local) = (self.cancel.clone(), local.clone());
@@ -250,8 +310,12 @@ impl StageContext<'_> {
                 .into_iter()
                 .zip(jobs)
                 .map(|(r, job)| r.unwrap_or_else(|| Err(cancelled_before_start(job))))
-                .collect()
-        })
+                .collect::<Vec<_>>()
+        });
+        for r in &results {
+            self.note_log(r);
+        }
+        results
     }
 }
 
@@ -279,11 +343,33 @@ pub struct StatusReport {
     pub running: Option<Holder>,
 }
 
+impl std::fmt::Display for StatusReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(h) = &self.running {
+            writeln!(
+                f,
+                "a run is active: PID {} on {}, started {}",
+                h.pid.map_or("?".to_string(), |p| p.to_string()),
+                h.host,
+                h.started
+            )?;
+        }
+        for s in &self.plan.stages {
+            match (&s.decision, &self.running) {
+                (Decision::Interrupted, Some(_)) => writeln!(f, "{}: running", s.name)?,
+                (d, _) => writeln!(f, "{}: {d}", s.name)?,
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The stage engine for one work directory.
 pub struct Engine<'a> {
     stages: Vec<&'a dyn Stage>,
     work: PathBuf,
     pub versions: Versions,
+    /// Supervision of the solvers (default: progress bars on a terminal, else plain lines).
     pub supervision: Supervision,
     pub budget: CoreBudget,
     /// Install Ctrl-C / SIGTERM handlers that cancel the run (the CLI wants this; tests not).
@@ -303,7 +389,10 @@ impl<'a> Engine<'a> {
             stages,
             work: work.to_path_buf(),
             versions,
-            supervision: Supervision::default(),
+            supervision: Supervision {
+                progress: runner::ProgressHub::auto(),
+                ..Supervision::default()
+            },
             budget: CoreBudget::machine(),
             catch_signals: true,
             cancel: CancelToken::new(),
@@ -322,7 +411,13 @@ impl<'a> Engine<'a> {
     /// What a run with `force` would do.
     pub fn plan(&self, force: &[String]) -> Result<Plan, EngineError> {
         let manifest = Manifest::load(&self.work)?;
-        Ok(plan::plan(&self.stages, &manifest, &self.versions, force)?)
+        Ok(plan::plan(
+            &self.stages,
+            &manifest,
+            &self.versions,
+            force,
+            &self.work,
+        )?)
     }
 
     /// Per stage: done / stale because X / pending / failed (reason); and the active run.
@@ -335,10 +430,15 @@ impl<'a> Engine<'a> {
 
     /// Run the plan: skip done stages, run the others in dependency order, explain each
     /// decision on `out`, stop at the first failure (its dependents do not run).
+    ///
+    /// Takes the work-directory lock for the whole run. Creates its own tokio runtime (2
+    /// workers), so call it from plain synchronous code, not from inside a runtime. With
+    /// `catch_signals`, Ctrl-C / SIGTERM cancel the run (solvers write and stop, a second
+    /// signal terminates them); the handlers stay installed for the rest of the process.
     pub fn run(&self, force: &[String], out: &mut dyn Write) -> Result<RunReport, EngineError> {
         let _lock = WorkLock::acquire(&self.work)?;
         let mut manifest = Manifest::load(&self.work)?;
-        let plan = plan::plan(&self.stages, &manifest, &self.versions, force)?;
+        let plan = plan::plan(&self.stages, &manifest, &self.versions, force, &self.work)?;
         let mut report = RunReport::default();
         if plan.stages.iter().all(|s| !s.runs()) {
             for s in &plan.stages {
@@ -386,6 +486,7 @@ impl<'a> Engine<'a> {
                 ended: None,
                 seconds: None,
                 outputs: Value::Null,
+                logs: Vec::new(),
             };
             manifest.stages.insert(sp.name.clone(), record.clone());
             manifest.save(&self.work)?;
@@ -401,8 +502,11 @@ impl<'a> Engine<'a> {
                     cancel: &self.cancel,
                     supervision: &self.supervision,
                     budget: &self.budget,
+                    logs: Default::default(),
                 };
-                stage.run(&ctx)
+                let r = stage.run(&ctx);
+                record.logs = ctx.logs.take();
+                r
             };
             record.ended = Some(manifest::now_rfc3339());
             record.seconds = Some(t0.elapsed().as_secs_f64());

@@ -19,10 +19,15 @@ pub enum Decision {
     Pending,
     /// The last attempt failed (with its reason).
     Failed(String),
-    /// The last attempt was interrupted (crash, kill, reboot) or cancelled.
+    /// The last attempt was interrupted (crash, kill, reboot) before it completed; or it is
+    /// running right now (see [`super::StatusReport`]).
     Interrupted,
+    /// The last attempt was cancelled (Ctrl-C, SIGTERM).
+    Cancelled,
     /// `--force` named this stage.
     Forced,
+    /// Recorded done, but its outputs are gone (what is missing).
+    OutputsMissing(String),
     /// Up to date itself, but this upstream stage runs.
     Upstream(String),
 }
@@ -55,7 +60,9 @@ impl fmt::Display for Decision {
             Decision::Pending => write!(f, "pending"),
             Decision::Failed(r) => write!(f, "failed ({r})"),
             Decision::Interrupted => write!(f, "interrupted (resumes)"),
+            Decision::Cancelled => write!(f, "cancelled (resumes)"),
             Decision::Forced => write!(f, "forced"),
+            Decision::OutputsMissing(m) => write!(f, "outputs missing: {m}"),
             Decision::Upstream(d) => write!(f, "upstream {d} runs"),
         }
     }
@@ -167,12 +174,13 @@ pub fn with_dependents(stages: &[&dyn Stage], name: &str) -> BTreeSet<String> {
 }
 
 /// Plan a run: per stage (in dependency order) its fingerprint and decision. `force` names
-/// stages to rerun (with their dependents).
+/// stages to rerun (with their dependents). `work` is handed to [`Stage::check_outputs`].
 pub fn plan(
     stages: &[&dyn Stage],
     manifest: &Manifest,
     versions: &Versions,
     force: &[String],
+    work: &std::path::Path,
 ) -> Result<Plan, GraphError> {
     let order = topo_order(stages)?;
     for f in force {
@@ -210,9 +218,13 @@ pub fn plan(
             _ if forced.contains(s.name()) => Decision::Forced,
             None => Decision::Pending,
             Some(r) => match &r.status {
-                Status::Running | Status::Cancelled => Decision::Interrupted,
+                Status::Running => Decision::Interrupted,
+                Status::Cancelled => Decision::Cancelled,
                 Status::Failed { reason, .. } => Decision::Failed(reason.clone()),
-                Status::Done if r.fingerprint == fp => Decision::Done,
+                Status::Done if r.fingerprint == fp => match s.check_outputs(&r.outputs, work) {
+                    Ok(()) => Decision::Done,
+                    Err(missing) => Decision::OutputsMissing(missing),
+                },
                 Status::Done => {
                     let changes = fingerprint::diff(&r.inputs, &summary);
                     if changes.is_empty() {
@@ -247,4 +259,45 @@ pub fn plan(
         });
     }
     Ok(Plan { stages: out })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stages::FnStage;
+    use serde_json::json;
+
+    fn st<'a>(name: &str, deps: &[&'a str]) -> FnStage<'a> {
+        FnStage::new(name, deps, json!({}), |_| Ok(json!({})))
+    }
+
+    #[test]
+    fn dependency_order_and_dependents() {
+        // Defined out of order: report first.
+        let (r, f, m, g) = (
+            st("report", &["flutter"]),
+            st("flutter", &["mesh", "geometry"]),
+            st("mesh", &["geometry"]),
+            st("geometry", &[]),
+        );
+        let stages: Vec<&dyn Stage> = vec![&r, &f, &m, &g];
+        let order: Vec<&str> = topo_order(&stages)
+            .unwrap()
+            .into_iter()
+            .map(|i| stages[i].name())
+            .collect();
+        assert_eq!(order, ["geometry", "mesh", "flutter", "report"]);
+        let dep: Vec<String> = with_dependents(&stages, "mesh").into_iter().collect();
+        assert_eq!(dep, ["flutter", "mesh", "report"]);
+    }
+
+    #[test]
+    fn long_change_lists_are_shortened() {
+        let c = |k: &str| Change::Added(k.to_string());
+        let d = Decision::Stale(vec![c("a"), c("b"), c("c"), c("d"), c("e")]);
+        assert_eq!(
+            d.to_string(),
+            "stale because a added, b added, c added and 2 more"
+        );
+    }
 }
