@@ -35,7 +35,8 @@ async fn main() -> ExitCode {
         ..Supervision::default()
     };
     for app in &args[2..] {
-        let mut job = Job::new(app, &[], &case, &log_dir).openfoam_env();
+        let mut job = Job::new(app, &[], &case, &log_dir)
+            .inherit_env(&pipeline::foam::version::environment());
         if let Some(end) = end_time(&case) {
             job = job.end_time(end);
         }

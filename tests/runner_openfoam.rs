@@ -29,7 +29,8 @@ fn cavity(dir: &Path, steps: u32) -> PathBuf {
 }
 
 fn job(app: &str, args: &[&str], case: &Path) -> Job {
-    Job::new(app, args, case, &case.join("log")).openfoam_env()
+    Job::new(app, args, case, &case.join("log"))
+        .inherit_env(&pipeline::foam::version::environment())
 }
 
 async fn run_ok(j: &Job) -> pipeline::runner::Finished {
@@ -278,14 +279,12 @@ fn detects_the_installed_openfoam() {
     if !have("foamDictionary") {
         return;
     }
-    let env = vec![
-        (
-            "WM_PROJECT_DIR".to_string(),
-            "/usr/share/openfoam".to_string(),
-        ),
-        ("PATH".to_string(), "/usr/bin:/bin".to_string()),
-    ];
-    let v = pipeline::runner::detect_openfoam_version("foamDictionary", &env).unwrap();
+    let inst = pipeline::foam::version::detect().unwrap();
     // Debian bookworm ships ESI OpenFOAM v1912 (1912.200626).
-    assert_eq!(v, "openfoam.com 1912, build (patch=200626)");
+    assert_eq!(
+        inst.version.tag(),
+        pipeline::foam::version::FoamVersion::parse("v1912")
+            .unwrap()
+            .tag()
+    );
 }

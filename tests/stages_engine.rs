@@ -497,6 +497,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
                 "echo 'Time = 1'; echo '--> FOAM FATAL ERROR: '; echo 'bad mesh'; exit 1",
             ],
             ctx.work,
+            &[],
         );
         ctx.run_job(&job)?;
         Ok(json!({}))
@@ -537,7 +538,7 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     let solve = FnStage::new("morph", &[], json!({}), |ctx| {
         let script =
             "trap 'echo stopping; exit 0' USR1; while true; do echo 'Time = 0.1'; sleep 0.05; done";
-        let job = ctx.job("/bin/sh", &["-c", script], ctx.work);
+        let job = ctx.job("/bin/sh", &["-c", script], ctx.work, &[]);
         ctx.run_job(&job)?;
         Ok(json!({}))
     });
@@ -575,7 +576,7 @@ fn concurrent_wall(budget: usize) -> Duration {
     let cases = FnStage::new("forces", &[], json!({}), |ctx| {
         let jobs: Vec<Job> = (0..2)
             .map(|i| {
-                ctx.job("/bin/sh", &["-c", "sleep 0.6; echo End"], ctx.work)
+                ctx.job("/bin/sh", &["-c", "sleep 0.6; echo End"], ctx.work, &[])
                     .label(&format!("forces/aoa{i}"))
                     .log_name(&format!("sh.aoa{i}"))
             })
@@ -618,8 +619,9 @@ fn the_first_failing_case_stops_the_others() {
             "/bin/sh",
             &["-c", "trap 'exit 0' USR1; sleep 20 & wait"],
             ctx.work,
+            &[],
         );
-        let bad = ctx.job("/bin/sh", &["-c", "sleep 0.2; exit 4"], ctx.work);
+        let bad = ctx.job("/bin/sh", &["-c", "sleep 0.2; exit 4"], ctx.work, &[]);
         let t = Instant::now();
         *results.borrow_mut() = ctx.run_jobs(&[ok, bad]);
         assert!(t.elapsed() < Duration::from_secs(10));

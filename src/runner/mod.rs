@@ -29,13 +29,11 @@ pub mod log;
 pub mod mpi;
 pub mod progress;
 pub mod scan;
-pub mod version;
 
 pub use cancel::{CancelToken, cancel_on_signals};
 pub use mpi::{CoreBudget, mpi_command, running_as_root};
 pub use progress::{Live, ProgressHub};
 pub use scan::{Failure, LineEvent, Scanner};
-pub use version::detect_version as detect_openfoam_version;
 
 use std::fmt;
 use std::fs::File;
@@ -103,10 +101,14 @@ impl Job {
         self
     }
 
-    /// The minimal environment for Debian's OpenFOAM: `WM_PROJECT_DIR` and a `PATH`.
-    pub fn openfoam_env(self) -> Self {
-        self.env("WM_PROJECT_DIR", "/usr/share/openfoam")
-            .env("PATH", "/usr/local/bin:/usr/bin:/bin")
+    /// This process's environment plus `extra` (e.g. what the OpenFOAM installation needs,
+    /// `foam::version::Installation::env`); `extra` wins on a clash.
+    pub fn inherit_env(mut self, extra: &[(String, String)]) -> Self {
+        self.env = std::env::vars()
+            .filter(|(k, _)| !extra.iter().any(|(e, _)| e == k))
+            .collect();
+        self.env.extend(extra.iter().cloned());
+        self
     }
 
     /// Log name stem (default: the program's file name), e.g. `pimpleFoam.aoa4` for one of

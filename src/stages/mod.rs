@@ -236,9 +236,15 @@ impl StageContext<'_> {
     }
 
     /// A job for `program` in `cwd`, logging into this stage's log directory, labelled
-    /// `<stage>/<app>`, with the OpenFOAM environment.
-    pub fn job(&self, program: &str, args: &[&str], cwd: &Path) -> Job {
-        let job = Job::new(program, args, cwd, &self.log_dir).openfoam_env();
+    /// `<stage>/<app>`, in this process's environment plus `extra_env`.
+    pub fn job(
+        &self,
+        program: &str,
+        args: &[&str],
+        cwd: &Path,
+        extra_env: &[(String, String)],
+    ) -> Job {
+        let job = Job::new(program, args, cwd, &self.log_dir).inherit_env(extra_env);
         let label = format!("{}/{}", self.name, job.app);
         job.label(&label)
     }
