@@ -1,1 +1,393 @@
-//! aero (under construction)
+//! Strip-theory aerodynamics: quasi-steady (Wright & Cooper ch. 11) and Theodorsen unsteady
+//! (exact C(k) or R.T. Jones' approximation), and the lift-curve slope input.
+//!
+//! Conventions follow [`crate::structure`]: plunge h down, pitch θ nose up, lift up, moment
+//! nose up about the elastic axis; b = c/2, a = x_f/b − 1, e = x_f/c − 1/4 so that e c = b(a + ½).
+//!
+//! Both models are written as generalised forces Q = −ρ(M_a q̈ + B_a q̇ + K_a q) so that the
+//! equation of motion is (A + ρM_a) q̈ + (D + ρB_a) q̇ + (E + ρK_a) q = 0 (paper eq. 1/6).
+//!
+//! **Lift-curve slope a_W ≠ 2π with Theodorsen.** The circulatory lift 2πρVbC(k)w is scaled to
+//! a_W ρVbC(k)w (and its moment about the elastic axis, arm b(a + ½), with it); the
+//! non-circulatory (apparent-mass) terms are kept at their 2-D potential-flow values. With
+//! k → 0 (C → 1) this reduces exactly to the quasi-steady lift with slope a_W, so both models
+//! share one static (divergence) stiffness.
+
+use faer::c64;
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::structure::{Matrix, ModalModel};
+
+/// Errors of the aerodynamic inputs.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum AeroError {
+    /// A parameter that must be positive is not.
+    #[error("{name} must be positive and finite, got {value}")]
+    NotPositive { name: &'static str, value: f64 },
+    /// A table has too few points or non-increasing abscissae.
+    #[error("lift-slope table against {axis}: {reason}")]
+    BadTable { axis: &'static str, reason: String },
+    /// A table is asked outside its range.
+    #[error("lift-slope table against {axis}: {value} is outside the table range [{lo}, {hi}]")]
+    OutsideTable {
+        axis: &'static str,
+        value: f64,
+        lo: f64,
+        hi: f64,
+    },
+    /// A time table needs the state's time.
+    #[error("lift-slope table against time needs the morph state's time, none was given")]
+    NoTime,
+}
+
+/// Which approximation of Theodorsen's function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TheodorsenFunction {
+    /// Exact C(k) from Hankel functions.
+    Exact,
+    /// R.T. Jones' two-lag approximation.
+    Jones,
+}
+
+impl TheodorsenFunction {
+    /// C(k) for reduced frequency k ≥ 0.
+    pub fn eval(self, k: f64) -> c64 {
+        match self {
+            TheodorsenFunction::Exact => theodorsen_exact(k),
+            TheodorsenFunction::Jones => theodorsen_jones(k),
+        }
+    }
+}
+
+/// Theodorsen's function C(k) = H₁⁽²⁾(k)/(H₁⁽²⁾(k) + i H₀⁽²⁾(k)), H_n⁽²⁾ = J_n − iY_n; C(0) = 1.
+pub fn theodorsen_exact(k: f64) -> c64 {
+    if k <= 0.0 {
+        return c64::new(1.0, 0.0);
+    }
+    let h1 = c64::new(libm::j1(k), -libm::y1(k));
+    let h0 = c64::new(libm::j0(k), -libm::y0(k));
+    h1 / (h1 + c64::new(0.0, 1.0) * h0)
+}
+
+/// R.T. Jones: C(k) ≈ 1 − 0.165/(1 − 0.0455 i/k) − 0.335/(1 − 0.3 i/k).
+pub fn theodorsen_jones(k: f64) -> c64 {
+    if k <= 0.0 {
+        return c64::new(1.0, 0.0);
+    }
+    let one = c64::new(1.0, 0.0);
+    one - 0.165 / c64::new(1.0, -0.0455 / k) - 0.335 / c64::new(1.0, -0.3 / k)
+}
+
+/// Aerodynamic model of the strips.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum AeroModel {
+    /// Wright & Cooper quasi-steady: dL = ½ρV²c a_W(θ + ḣ/V), dM = ½ρV²c²[e a_W(θ + ḣ/V) + M_θ̇ θ̇c/(4V)].
+    QuasiSteady {
+        /// Unsteady pitch-damping derivative M_θ̇ (Wright & Cooper: −1.2).
+        m_theta_dot: f64,
+    },
+    /// Theodorsen strip theory (circulatory part scaled by a_W/2π).
+    Theodorsen {
+        /// Exact C(k) or Jones' approximation.
+        function: TheodorsenFunction,
+    },
+}
+
+/// The lift-curve slope a_W used on every strip.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum LiftSlope {
+    /// A constant, per radian (thin aerofoil: 2π).
+    Constant {
+        /// a_W, 1/rad.
+        value: f64,
+    },
+    /// Prandtl lifting line for an elliptic-like loading: a = a0/(1 + a0/(π AR)).
+    LiftingLine {
+        /// Section slope a0, 1/rad.
+        a0: f64,
+    },
+    /// Helmbold: a = a0/(√(1 + (a0/(πAR))²) + a0/(πAR)).
+    Helmbold {
+        /// Section slope a0, 1/rad.
+        a0: f64,
+    },
+    /// Linear interpolation in a table against the current semi-span (m, 1/rad).
+    SpanTable {
+        /// (semi-span m, a_W 1/rad), ascending in semi-span.
+        points: Vec<(f64, f64)>,
+    },
+    /// Linear interpolation in a table against the morph state's time (s, 1/rad), e.g. from CFD.
+    TimeTable {
+        /// (time s, a_W 1/rad), ascending in time.
+        points: Vec<(f64, f64)>,
+    },
+}
+
+/// Aspect ratio of the full wing made of two semi-spans s of chord c: AR = 2s/c.
+pub fn aspect_ratio(semi_span: f64, chord: f64) -> f64 {
+    2.0 * semi_span / chord
+}
+
+// Linear interpolation in an ascending table, no extrapolation.
+fn interpolate(points: &[(f64, f64)], x: f64, axis: &'static str) -> Result<f64, AeroError> {
+    if points.len() < 2 {
+        return Err(AeroError::BadTable {
+            axis,
+            reason: format!("needs at least 2 points, has {}", points.len()),
+        });
+    }
+    for (i, w) in points.windows(2).enumerate() {
+        if !(w[1].0 > w[0].0) {
+            return Err(AeroError::BadTable {
+                axis,
+                reason: format!(
+                    "abscissae must increase strictly (points {} and {})",
+                    i,
+                    i + 1
+                ),
+            });
+        }
+    }
+    let (lo, hi) = (points[0].0, points[points.len() - 1].0);
+    if !(x >= lo && x <= hi) {
+        return Err(AeroError::OutsideTable {
+            axis,
+            value: x,
+            lo,
+            hi,
+        });
+    }
+    let i = points
+        .partition_point(|p| p.0 <= x)
+        .clamp(1, points.len() - 1);
+    let (x0, y0) = points[i - 1];
+    let (x1, y1) = points[i];
+    Ok(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
+}
+
+impl LiftSlope {
+    /// a_W for a wing of this semi-span and chord at this morph time.
+    pub fn resolve(&self, semi_span: f64, chord: f64, time: Option<f64>) -> Result<f64, AeroError> {
+        let pos = |name: &'static str, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(value)
+            } else {
+                Err(AeroError::NotPositive { name, value })
+            }
+        };
+        let ar = aspect_ratio(semi_span, chord);
+        let a = match self {
+            LiftSlope::Constant { value } => *value,
+            LiftSlope::LiftingLine { a0 } => {
+                let a0 = pos("a0", *a0)?;
+                a0 / (1.0 + a0 / (std::f64::consts::PI * ar))
+            }
+            LiftSlope::Helmbold { a0 } => {
+                let a0 = pos("a0", *a0)?;
+                let r = a0 / (std::f64::consts::PI * ar);
+                a0 / ((1.0 + r * r).sqrt() + r)
+            }
+            LiftSlope::SpanTable { points } => interpolate(points, semi_span, "semi-span")?,
+            LiftSlope::TimeTable { points } => {
+                interpolate(points, time.ok_or(AeroError::NoTime)?, "time")?
+            }
+        };
+        pos("lift-curve slope", a)
+    }
+}
+
+/// Aerodynamic settings of one morph state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AeroSettings {
+    /// Quasi-steady or Theodorsen.
+    pub model: AeroModel,
+    /// Lift-curve slope.
+    pub lift_slope: LiftSlope,
+    /// Time of the morph state, s (for a time table).
+    pub time: Option<f64>,
+}
+
+/// Constant aerodynamic operator matrices of one state (per unit density), combined per
+/// speed and reduced frequency by [`AeroOperators::assemble`].
+#[derive(Debug, Clone)]
+pub struct AeroOperators {
+    /// The model.
+    pub model: AeroModel,
+    /// Lift-curve slope used.
+    pub lift_slope: f64,
+    /// Semi-chord b, m.
+    pub b: f64,
+    /// Apparent mass M_nc = πb²(I_hh − ba(I_ha + I_ah) + b²(1/8 + a²) I_aa).
+    pub m_nc: Matrix,
+    /// Apparent damping per V: πb²(I_ha + b(½ − a) I_aa).
+    pub b_nc: Matrix,
+    /// R_Φ = a_W (I_hh − b(a + ½) I_ah): circulatory load from plunge rate.
+    pub r_phi: Matrix,
+    /// R_Ψ = a_W (I_ha − b(a + ½) I_aa): circulatory load from pitch.
+    pub r_psi: Matrix,
+    /// S_w = R_Φ + b(½ − a) R_Ψ (Theodorsen: ¾-chord downwash) or R_Φ (quasi-steady).
+    pub s_w: Matrix,
+    /// Quasi-steady pitch damping per V: −c³ M_θ̇/8 · I_aa.
+    pub b_qs: Matrix,
+}
+
+impl AeroOperators {
+    /// Build the operators of a modal model.
+    pub fn new(modal: &ModalModel, settings: &AeroSettings) -> Result<Self, AeroError> {
+        let a_w = settings
+            .lift_slope
+            .resolve(modal.semi_span, modal.chord, settings.time)?;
+        let b = modal.semichord();
+        let a = modal.ea_position();
+        let i_ah = modal.i_ha.transpose();
+        let pi = std::f64::consts::PI;
+        let m_nc = modal
+            .i_hh
+            .add_scaled(-b * a, &modal.i_ha)
+            .add_scaled(-b * a, &i_ah)
+            .add_scaled(b * b * (0.125 + a * a), &modal.i_aa)
+            .scaled(pi * b * b);
+        let b_nc = modal
+            .i_ha
+            .add_scaled(b * (0.5 - a), &modal.i_aa)
+            .scaled(pi * b * b);
+        let r_phi = modal.i_hh.add_scaled(-b * (a + 0.5), &i_ah).scaled(a_w);
+        let r_psi = modal
+            .i_ha
+            .add_scaled(-b * (a + 0.5), &modal.i_aa)
+            .scaled(a_w);
+        let (s_w, b_qs) = match settings.model {
+            AeroModel::QuasiSteady { m_theta_dot } => (
+                r_phi.clone(),
+                modal.i_aa.scaled(-modal.chord.powi(3) * m_theta_dot / 8.0),
+            ),
+            AeroModel::Theodorsen { .. } => (
+                r_phi.add_scaled(b * (0.5 - a), &r_psi),
+                Matrix::zeros(modal.n()),
+            ),
+        };
+        Ok(Self {
+            model: settings.model,
+            lift_slope: a_w,
+            b,
+            m_nc,
+            b_nc,
+            r_phi,
+            r_psi,
+            s_w,
+            b_qs,
+        })
+    }
+
+    /// C(k) of the model (1 for quasi-steady).
+    pub fn theodorsen(&self, k: f64) -> c64 {
+        match self.model {
+            AeroModel::QuasiSteady { .. } => c64::new(1.0, 0.0),
+            AeroModel::Theodorsen { function } => function.eval(k),
+        }
+    }
+
+    /// Whether the loads depend on the reduced frequency.
+    pub fn is_unsteady(&self) -> bool {
+        matches!(self.model, AeroModel::Theodorsen { .. })
+    }
+
+    /// Add ρ-scaled aerodynamic matrices at speed V, reduced frequency k and C(k) = F + iG into
+    /// (m, c, k_mat), which hold the structural A, D, E on entry (p-k form: the imaginary part of
+    /// the harmonic load, i x̄ → ẋ/ω, becomes damping):
+    /// C w ≈ F(ḣ + Vθ + b(½−a)θ̇) + G[(b/k) θ̇ − (kV/b)(h + b(½−a)θ)], giving
+    /// K_a = V²(F b R_Ψ − G k S_w), B_a = V(B_nc + F b S_w + G (b²/k) R_Ψ), M_a = M_nc.
+    /// For k = 0 the G terms vanish (C(0) = 1). Quasi-steady: K_a = V² b R_Ψ, B_a = V(b R_Φ + B_qs).
+    pub fn add_to(
+        &self,
+        rho: f64,
+        v: f64,
+        k: f64,
+        ck: c64,
+        m: &mut [f64],
+        c: &mut [f64],
+        kk: &mut [f64],
+    ) {
+        let b = self.b;
+        let (f, g) = (ck.re, ck.im);
+        let n2 = m.len();
+        match self.model {
+            AeroModel::QuasiSteady { .. } => {
+                let (sk, sc) = (rho * v * v * b, rho * v * b);
+                for i in 0..n2 {
+                    kk[i] += sk * self.r_psi.data[i];
+                    c[i] += sc * self.r_phi.data[i] + rho * v * self.b_qs.data[i];
+                }
+            }
+            AeroModel::Theodorsen { .. } => {
+                let gk = if k > 0.0 { g / k } else { 0.0 };
+                let g = if k > 0.0 { g } else { 0.0 };
+                let rv2 = rho * v * v;
+                let rv = rho * v;
+                for i in 0..n2 {
+                    m[i] += rho * self.m_nc.data[i];
+                    kk[i] += rv2 * (f * b * self.r_psi.data[i] - g * k * self.s_w.data[i]);
+                    c[i] += rv
+                        * (self.b_nc.data[i]
+                            + f * b * self.s_w.data[i]
+                            + gk * b * b * self.r_psi.data[i]);
+                }
+            }
+        }
+    }
+
+    /// The static aerodynamic stiffness per ρV² (k = 0, C = 1): b R_Ψ, same for both models.
+    pub fn static_stiffness(&self) -> Matrix {
+        self.r_psi.scaled(self.b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jones_limits() {
+        assert!((theodorsen_jones(1e-9) - c64::new(1.0, 0.0)).norm() < 1e-6);
+        assert!((theodorsen_jones(1e9) - c64::new(0.5, 0.0)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn exact_high_frequency_limit_is_one_half() {
+        assert!((theodorsen_exact(200.0) - c64::new(0.5, 0.0)).norm() < 1e-3);
+    }
+
+    #[test]
+    fn tables_interpolate_and_refuse_extrapolation() {
+        let t = LiftSlope::TimeTable {
+            points: vec![(0.0, 4.0), (1.0, 5.0)],
+        };
+        assert!((t.resolve(1.0, 1.0, Some(0.25)).unwrap() - 4.25).abs() < 1e-15);
+        assert!(matches!(
+            t.resolve(1.0, 1.0, Some(2.0)),
+            Err(AeroError::OutsideTable { .. })
+        ));
+        assert_eq!(t.resolve(1.0, 1.0, None), Err(AeroError::NoTime));
+    }
+
+    #[test]
+    fn lifting_line_and_helmbold_agree_at_high_aspect_ratio() {
+        let a0 = 2.0 * std::f64::consts::PI;
+        let ll = LiftSlope::LiftingLine { a0 }
+            .resolve(500.0, 1.0, None)
+            .unwrap();
+        let hb = LiftSlope::Helmbold { a0 }
+            .resolve(500.0, 1.0, None)
+            .unwrap();
+        assert!((ll / hb - 1.0).abs() < 1e-5);
+        // AR = 6: lifting line a0/(1 + 2/6) = 4.712.
+        let ll6 = LiftSlope::LiftingLine { a0 }
+            .resolve(3.0, 1.0, None)
+            .unwrap();
+        assert!((ll6 - a0 * 0.75).abs() < 1e-12);
+    }
+}

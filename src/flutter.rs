@@ -1,1 +1,0 @@
-//! flutter (under construction)

@@ -1,0 +1,267 @@
+//! Small dense linear algebra for the p-k inner loop (n ≤ a few tens, row-major slices), where
+//! a general-purpose library's set-up cost would dominate.
+
+use faer::c64;
+
+/// Solve `a x = rhs` in place for `ncols` right-hand sides stored row-major (n × ncols),
+/// Gaussian elimination with partial pivoting on a copy of `a` (n × n). Returns false if
+/// `a` is singular.
+pub fn solve_real(a: &[f64], n: usize, rhs: &mut [f64], ncols: usize) -> bool {
+    let mut m = a.to_vec();
+    for col in 0..n {
+        let mut piv = col;
+        let mut best = m[col * n + col].abs();
+        for r in col + 1..n {
+            let v = m[r * n + col].abs();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if !(best > 0.0) || !best.is_finite() {
+            return false;
+        }
+        if piv != col {
+            for j in 0..n {
+                m.swap(col * n + j, piv * n + j);
+            }
+            for j in 0..ncols {
+                rhs.swap(col * ncols + j, piv * ncols + j);
+            }
+        }
+        let d = m[col * n + col];
+        for r in col + 1..n {
+            let f = m[r * n + col] / d;
+            if f == 0.0 {
+                continue;
+            }
+            for j in col..n {
+                m[r * n + j] -= f * m[col * n + j];
+            }
+            for j in 0..ncols {
+                rhs[r * ncols + j] -= f * rhs[col * ncols + j];
+            }
+        }
+    }
+    for col in (0..n).rev() {
+        let d = m[col * n + col];
+        for j in 0..ncols {
+            let mut s = rhs[col * ncols + j];
+            for k in col + 1..n {
+                s -= m[col * n + k] * rhs[k * ncols + j];
+            }
+            rhs[col * ncols + j] = s / d;
+        }
+    }
+    true
+}
+
+/// Determinant of a real matrix (partial-pivot LU on a copy).
+pub fn det_real(a: &[f64], n: usize) -> f64 {
+    let mut m = a.to_vec();
+    let mut det = 1.0;
+    for col in 0..n {
+        let mut piv = col;
+        for r in col + 1..n {
+            if m[r * n + col].abs() > m[piv * n + col].abs() {
+                piv = r;
+            }
+        }
+        if m[piv * n + col] == 0.0 {
+            return 0.0;
+        }
+        if piv != col {
+            for j in 0..n {
+                m.swap(col * n + j, piv * n + j);
+            }
+            det = -det;
+        }
+        let d = m[col * n + col];
+        det *= d;
+        for r in col + 1..n {
+            let f = m[r * n + col] / d;
+            for j in col..n {
+                m[r * n + j] -= f * m[col * n + j];
+            }
+        }
+    }
+    det
+}
+
+/// Newton correction for a root of det Z(p): returns 1/tr(Z⁻¹ Z') (so p ← p − that), using
+/// d(ln det Z)/dp = tr(Z⁻¹ Z'). `z` is overwritten by its LU factors, `dz` by Z⁻¹Z'.
+/// Returns None if Z is exactly singular (p is then a root).
+pub fn newton_step(z: &mut [c64], dz: &mut [c64], n: usize) -> Option<c64> {
+    for col in 0..n {
+        let mut piv = col;
+        let mut best = z[col * n + col].norm_sqr();
+        for r in col + 1..n {
+            let v = z[r * n + col].norm_sqr();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if best == 0.0 {
+            return None;
+        }
+        if piv != col {
+            for j in 0..n {
+                z.swap(col * n + j, piv * n + j);
+                dz.swap(col * n + j, piv * n + j);
+            }
+        }
+        let inv = z[col * n + col].inv();
+        for r in col + 1..n {
+            let f = z[r * n + col] * inv;
+            for j in col + 1..n {
+                let t = z[col * n + j];
+                z[r * n + j] -= f * t;
+            }
+            for j in 0..n {
+                let t = dz[col * n + j];
+                dz[r * n + j] -= f * t;
+            }
+        }
+    }
+    // Back substitution: only the diagonal of Z⁻¹Z' is needed, but all columns are coupled
+    // through the triangular solve, so solve fully (n is small).
+    let mut trace = c64::new(0.0, 0.0);
+    for col in (0..n).rev() {
+        let inv = z[col * n + col].inv();
+        for j in 0..n {
+            let mut s = dz[col * n + j];
+            for k in col + 1..n {
+                s -= z[col * n + k] * dz[k * n + j];
+            }
+            dz[col * n + j] = s * inv;
+        }
+        trace += dz[col * n + col];
+    }
+    if trace.norm_sqr() == 0.0 || !trace.re.is_finite() || !trace.im.is_finite() {
+        return None;
+    }
+    Some(trace.inv())
+}
+
+/// A null vector of a (numerically) singular complex matrix: full-pivot LU, the smallest
+/// pivot is last; solve U y = 0 with y_last = 1 and undo the column permutation.
+pub fn null_vector(z: &mut [c64], n: usize, out: &mut [c64]) {
+    let mut colperm: Vec<usize> = (0..n).collect();
+    for step in 0..n {
+        let (mut pr, mut pc, mut best) = (step, step, -1.0);
+        for r in step..n {
+            for c in step..n {
+                let v = z[r * n + c].norm_sqr();
+                if v > best {
+                    best = v;
+                    pr = r;
+                    pc = c;
+                }
+            }
+        }
+        if pr != step {
+            for j in 0..n {
+                z.swap(step * n + j, pr * n + j);
+            }
+        }
+        if pc != step {
+            for i in 0..n {
+                z.swap(i * n + step, i * n + pc);
+            }
+            colperm.swap(step, pc);
+        }
+        if step + 1 == n || best == 0.0 {
+            continue;
+        }
+        let inv = z[step * n + step].inv();
+        for r in step + 1..n {
+            let f = z[r * n + step] * inv;
+            for j in step + 1..n {
+                let t = z[step * n + j];
+                z[r * n + j] -= f * t;
+            }
+        }
+    }
+    // Rank n−1: y_{n−1} = 1, back-substitute rows n−2 … 0 (rows with zero pivot get 0).
+    let mut y = vec![c64::new(0.0, 0.0); n];
+    y[n - 1] = c64::new(1.0, 0.0);
+    for i in (0..n - 1).rev() {
+        let mut s = c64::new(0.0, 0.0);
+        for k in i + 1..n {
+            s -= z[i * n + k] * y[k];
+        }
+        let d = z[i * n + i];
+        y[i] = if d.norm_sqr() > 0.0 {
+            s / d
+        } else {
+            c64::new(0.0, 0.0)
+        };
+    }
+    for i in 0..n {
+        out[colperm[i]] = y[i];
+    }
+}
+
+/// Modal assurance criterion |uᴴv|²/((uᴴu)(vᴴv)) of two complex vectors.
+pub fn mac(u: &[c64], v: &[c64]) -> f64 {
+    let mut uv = c64::new(0.0, 0.0);
+    let (mut uu, mut vv) = (0.0, 0.0);
+    for (a, b) in u.iter().zip(v) {
+        uv += a.conj() * b;
+        uu += a.norm_sqr();
+        vv += b.norm_sqr();
+    }
+    if uu == 0.0 || vv == 0.0 {
+        return 0.0;
+    }
+    uv.norm_sqr() / (uu * vv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn real_solve_and_det() {
+        let a = [4.0, 1.0, 2.0, 3.0];
+        let mut rhs = [1.0, 2.0];
+        assert!(solve_real(&a, 2, &mut rhs, 1));
+        assert!((4.0 * rhs[0] + rhs[1] - 1.0).abs() < 1e-14);
+        assert!((2.0 * rhs[0] + 3.0 * rhs[1] - 2.0).abs() < 1e-14);
+        assert!((det_real(&a, 2) - 10.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn newton_finds_root_of_diagonal_pencil() {
+        // Z(p) = diag(p − 2, p + 1): from p = 1.9 Newton lands on 2.
+        let mut p = c64::new(1.9, 0.1);
+        for _ in 0..20 {
+            let mut z = vec![p - 2.0, c64::new(0.0, 0.0), c64::new(0.0, 0.0), p + 1.0];
+            let mut dz = vec![
+                c64::new(1.0, 0.0),
+                c64::new(0.0, 0.0),
+                c64::new(0.0, 0.0),
+                c64::new(1.0, 0.0),
+            ];
+            match newton_step(&mut z, &mut dz, 2) {
+                Some(d) => p -= d,
+                None => break,
+            }
+        }
+        assert!((p - c64::new(2.0, 0.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn null_vector_of_rank_one() {
+        let mut z = vec![
+            c64::new(1.0, 0.0),
+            c64::new(2.0, 0.0),
+            c64::new(2.0, 0.0),
+            c64::new(4.0, 0.0),
+        ];
+        let mut v = vec![c64::new(0.0, 0.0); 2];
+        null_vector(&mut z, 2, &mut v);
+        assert!((v[0] + 2.0 * v[1]).norm() < 1e-14 * v[1].norm());
+    }
+}

@@ -1,0 +1,728 @@
+//! p-k flutter solver (paper section 4, Hassig's p-k with per-mode k iteration).
+//!
+//! For each speed V the equation (A + ρM_a) q̈ + (D + ρB_a(V, k)) q̇ + (E + ρK_a(V, k)) q = 0 is
+//! solved for p in q = q̄ e^{pt}; with Theodorsen aerodynamics each mode's k is iterated until
+//! k = Im(p)·b/V. Modes are followed across speeds by eigenvector similarity (MAC) from their
+//! in-vacuo shapes at the first speed, never by sorting.
+//!
+//! Entry points: [`solve_state`] (one morph state) and [`solve_states`] (many, in parallel).
+//!
+//! Two ways to find each mode's root ([`Tracking`]): `FullEigen` solves the whole 2n×2n
+//! state-space eigenproblem (faer) in every k iteration and picks the eigenvalue whose
+//! eigenvector best matches (MAC) the mode's eigenvector at the previous speed.
+//! `Continuation` (default) predicts the root from the previous speeds and converges it with
+//! Newton's method on det(p²M + pC + K) (eigenvalue-only work inside the k iteration), then
+//! checks the MAC of its null vector against the previous speed's eigenvector; a failed check,
+//! a non-oscillatory root or a Newton failure falls back to `FullEigen` for that point.
+
+pub mod linalg;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use faer::c64;
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::aero::{AeroError, AeroOperators, AeroSettings};
+use crate::structure::ModalModel;
+
+/// Errors of the flutter solution.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum FlutterError {
+    /// Bad aerodynamic input.
+    #[error("aerodynamics: {0}")]
+    Aero(#[from] AeroError),
+    /// Bad flight condition.
+    #[error("flight condition: {0}")]
+    Flight(String),
+    /// The aeroelastic mass matrix is singular.
+    #[error("aeroelastic mass matrix is singular at V = {speed} m/s")]
+    SingularMass { speed: f64 },
+    /// The eigen-solver failed.
+    #[error("eigen-solution failed at V = {speed} m/s: {reason}")]
+    Eigen { speed: f64, reason: String },
+}
+
+/// Air density and the speeds to sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Flight {
+    /// Air density ρ, kg/m³.
+    pub density: f64,
+    /// Speeds, m/s, strictly increasing and positive.
+    pub speeds: Vec<f64>,
+}
+
+impl Flight {
+    /// `count` evenly spaced speeds from `v0` to `v1` inclusive.
+    pub fn linspace(density: f64, v0: f64, v1: f64, count: usize) -> Self {
+        let speeds = if count <= 1 {
+            vec![v0]
+        } else {
+            (0..count)
+                .map(|i| v0 + (v1 - v0) * i as f64 / (count - 1) as f64)
+                .collect()
+        };
+        Self { density, speeds }
+    }
+
+    fn validate(&self) -> Result<(), FlutterError> {
+        if !(self.density.is_finite() && self.density > 0.0) {
+            return Err(FlutterError::Flight(format!(
+                "density must be positive, got {}",
+                self.density
+            )));
+        }
+        if self.speeds.is_empty() {
+            return Err(FlutterError::Flight("the speed list is empty".into()));
+        }
+        if !(self.speeds[0].is_finite() && self.speeds[0] > 0.0) {
+            return Err(FlutterError::Flight(format!(
+                "speeds must be positive (p-k needs V > 0), first is {}",
+                self.speeds[0]
+            )));
+        }
+        for (i, w) in self.speeds.windows(2).enumerate() {
+            if !(w[1] > w[0]) || !w[1].is_finite() {
+                return Err(FlutterError::Flight(format!(
+                    "speeds must increase strictly: speed {} = {} follows {}",
+                    i + 1,
+                    w[1],
+                    w[0]
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How each mode's root is found at a new speed (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tracking {
+    /// Newton continuation on det Z(p) with a MAC check, full eigen-solution as fallback.
+    Continuation,
+    /// Full eigen-solution in every k iteration, root chosen by MAC.
+    FullEigen,
+}
+
+/// Numerical settings of the p-k solver.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolverSettings {
+    /// Relative tolerance on k between two iterations.
+    pub k_tolerance: f64,
+    /// Maximum k iterations per mode and speed; beyond it the point is flagged unconverged.
+    pub max_iterations: usize,
+    /// Minimum MAC with the previous speed's eigenvector for a continuation step to be accepted.
+    pub mac_threshold: f64,
+    /// Relative tolerance on the refined flutter and divergence speeds.
+    pub refine_tolerance: f64,
+    /// Root-finding strategy.
+    pub tracking: Tracking,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            k_tolerance: 1e-9,
+            max_iterations: 100,
+            mac_threshold: 0.9,
+            refine_tolerance: 1e-9,
+            tracking: Tracking::Continuation,
+        }
+    }
+}
+
+/// One point of the V-g / V-ω curves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct VgPoint {
+    /// Tracked mode index (0-based, ordered by in-vacuo frequency).
+    pub mode: usize,
+    /// Airspeed V, m/s.
+    pub speed: f64,
+    /// Damping ratio ζ = −Re(p)/|p| (positive is stable; structural g ≈ 2ζ).
+    pub damping: f64,
+    /// Frequency Im(p), rad/s.
+    pub frequency_rad_s: f64,
+    /// Reduced frequency k = Im(p)·b/V.
+    pub k: f64,
+    /// Whether the k iteration converged.
+    pub converged: bool,
+}
+
+/// A zero crossing of an oscillatory mode's damping.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Crossing {
+    /// Flutter speed, m/s.
+    pub speed: f64,
+    /// Flutter frequency, rad/s.
+    pub frequency_rad_s: f64,
+    /// Reduced frequency at flutter.
+    pub k: f64,
+    /// Mode that goes unstable.
+    pub mode: usize,
+}
+
+/// Results of one morph state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateResult {
+    /// V-g/V-ω points, speed-major (all modes at the first speed, then the next speed, …).
+    pub points: Vec<VgPoint>,
+    /// Lowest flutter crossing, if any within the speed range.
+    pub flutter: Option<Crossing>,
+    /// First crossing of every mode that has one, by ascending speed.
+    pub crossings: Vec<Crossing>,
+    /// Divergence inside the speed range: a real root through zero, i.e. det of the k = 0
+    /// stiffness E + ρV²K_s changing sign, refined by bisection.
+    pub divergence: Option<f64>,
+    /// Lowest static divergence speed anywhere: eigenvalues μ < 0 of E⁻¹K_s give V = √(−1/ρμ).
+    pub divergence_static: Option<f64>,
+    /// Points whose k iteration did not converge.
+    pub unconverged: usize,
+    /// In-vacuo natural frequencies, rad/s.
+    pub natural_frequencies_rad_s: Vec<f64>,
+    /// Lift-curve slope used, 1/rad.
+    pub lift_slope: f64,
+    /// Points solved by full eigen-solution because continuation was rejected (diagnostic).
+    pub fallbacks: usize,
+}
+
+#[derive(Clone, Debug)]
+struct Root {
+    p: c64,
+    k: f64,
+    vec: Vec<c64>,
+    converged: bool,
+}
+
+impl Root {
+    // ζ = −Re p/|p|.
+    fn damping(&self) -> f64 {
+        let m = self.p.norm();
+        if m > 0.0 { -self.p.re / m } else { 0.0 }
+    }
+}
+
+struct Work {
+    m: Vec<f64>,
+    c: Vec<f64>,
+    k: Vec<f64>,
+    z: Vec<c64>,
+    dz: Vec<c64>,
+}
+
+/// A morph state's aeroelastic system at one density.
+struct System<'a> {
+    modal: &'a ModalModel,
+    ops: AeroOperators,
+    rho: f64,
+    n: usize,
+    b: f64,
+    settings: SolverSettings,
+}
+
+impl<'a> System<'a> {
+    fn work(&self) -> Work {
+        let n2 = self.n * self.n;
+        Work {
+            m: vec![0.0; n2],
+            c: vec![0.0; n2],
+            k: vec![0.0; n2],
+            z: vec![c64::new(0.0, 0.0); n2],
+            dz: vec![c64::new(0.0, 0.0); n2],
+        }
+    }
+
+    // M = A + ρM_a, C = D + ρB_a, K = E + ρK_a at (V, k).
+    fn build(&self, v: f64, k: f64, w: &mut Work) {
+        w.m.copy_from_slice(&self.modal.mass.data);
+        w.c.copy_from_slice(&self.modal.damping.data);
+        w.k.copy_from_slice(&self.modal.stiffness.data);
+        let ck = self.ops.theodorsen(k);
+        self.ops
+            .add_to(self.rho, v, k, ck, &mut w.m, &mut w.c, &mut w.k);
+    }
+
+    // k = |Im p| b/V (0 for a real root).
+    fn k_of(&self, p: c64, v: f64) -> f64 {
+        if p.im.abs() <= 1e-12 * p.norm() {
+            0.0
+        } else {
+            p.im.abs() * self.b / v
+        }
+    }
+
+    fn k_close(&self, a: f64, b: f64) -> bool {
+        (a - b).abs() <= self.settings.k_tolerance * (a.abs().max(b.abs()) + 1e-6)
+    }
+
+    // All roots with Im p ≥ 0 of the state-space matrix [[0, I], [−M⁻¹K, −M⁻¹C]], with q-parts.
+    fn eigen(&self, v: f64, w: &Work) -> Result<Vec<(c64, Vec<c64>)>, FlutterError> {
+        let n = self.n;
+        let mut mk = w.k.clone();
+        let mut mc = w.c.clone();
+        if !linalg::solve_real(&w.m, n, &mut mk, n) || !linalg::solve_real(&w.m, n, &mut mc, n) {
+            return Err(FlutterError::SingularMass { speed: v });
+        }
+        let s = faer::Mat::from_fn(2 * n, 2 * n, |i, j| {
+            if i < n {
+                if j == i + n { 1.0 } else { 0.0 }
+            } else if j < n {
+                -mk[(i - n) * n + j]
+            } else {
+                -mc[(i - n) * n + (j - n)]
+            }
+        });
+        let evd = s.eigen().map_err(|e| FlutterError::Eigen {
+            speed: v,
+            reason: format!("{e:?}"),
+        })?;
+        let vals = evd.S().column_vector();
+        let vecs = evd.U();
+        let mut out = Vec::with_capacity(2 * n);
+        for r in 0..2 * n {
+            let p = vals[r];
+            if p.im < -1e-12 * p.norm() {
+                continue;
+            }
+            let q: Vec<c64> = (0..n).map(|i| vecs[(i, r)]).collect();
+            out.push((c64::new(p.re, p.im.max(0.0)), q));
+        }
+        Ok(out)
+    }
+
+    // Full eigen-solution per k iteration, root chosen by MAC with `reference` (ties: nearest p).
+    fn solve_full(
+        &self,
+        v: f64,
+        k_start: f64,
+        reference: &[c64],
+        p_ref: c64,
+        w: &mut Work,
+    ) -> Result<Root, FlutterError> {
+        let mut k = k_start;
+        let mut best = None;
+        for it in 0..self.settings.max_iterations {
+            self.build(v, k, w);
+            let roots = self.eigen(v, w)?;
+            let mut pick: Option<(f64, f64, usize)> = None;
+            for (idx, (p, q)) in roots.iter().enumerate() {
+                let m = linalg::mac(reference, q);
+                let dist = (p - p_ref).norm();
+                let better = match pick {
+                    None => true,
+                    Some((bm, bd, _)) => m > bm + 1e-3 || (m > bm - 1e-3 && dist < bd),
+                };
+                if better {
+                    pick = Some((m, dist, idx));
+                }
+            }
+            let Some((_, _, idx)) = pick else {
+                return Err(FlutterError::Eigen {
+                    speed: v,
+                    reason: "no eigenvalue with Im p ≥ 0".into(),
+                });
+            };
+            let (p, q) = roots[idx].clone();
+            let k_new = self.k_of(p, v);
+            let done = !self.ops.is_unsteady() || self.k_close(k_new, k);
+            best = Some(Root {
+                p,
+                k: k_new,
+                vec: q,
+                converged: done,
+            });
+            if done {
+                break;
+            }
+            // Plain fixed point first; under-relax if it has not settled.
+            k = if it < 20 { k_new } else { 0.5 * (k + k_new) };
+        }
+        best.ok_or(FlutterError::Eigen {
+            speed: v,
+            reason: "no iteration ran (max_iterations = 0)".into(),
+        })
+    }
+
+    // Newton on det Z(p) inside the k iteration; None when it fails (caller falls back).
+    fn solve_newton(&self, v: f64, p0: c64, k0: f64, w: &mut Work) -> Option<Root> {
+        let n = self.n;
+        let mut p = p0;
+        let mut k = k0;
+        for _ in 0..self.settings.max_iterations {
+            self.build(v, k, w);
+            let mut ok = false;
+            for _ in 0..40 {
+                self.fill_z(p, w);
+                match linalg::newton_step(&mut w.z, &mut w.dz, n) {
+                    None => {
+                        ok = true;
+                        break;
+                    }
+                    Some(d) => {
+                        p -= d;
+                        if !(p.re.is_finite() && p.im.is_finite()) {
+                            return None;
+                        }
+                        if d.norm() <= 1e-13 * p.norm() {
+                            ok = true;
+                            break;
+                        }
+                    }
+                }
+            }
+            if !ok {
+                return None;
+            }
+            if p.im < 0.0 {
+                p = p.conj();
+            }
+            let k_new = self.k_of(p, v);
+            if !self.ops.is_unsteady() || self.k_close(k_new, k) {
+                self.fill_z(p, w);
+                let mut vec = vec![c64::new(0.0, 0.0); n];
+                linalg::null_vector(&mut w.z, n, &mut vec);
+                return Some(Root {
+                    p,
+                    k: k_new,
+                    vec,
+                    converged: true,
+                });
+            }
+            k = k_new;
+        }
+        None
+    }
+
+    // Z = p²M + pC + K and Z' = 2pM + C from the built matrices.
+    fn fill_z(&self, p: c64, w: &mut Work) {
+        let p2 = p * p;
+        for i in 0..w.m.len() {
+            let (m, c) = (w.m[i], w.c[i]);
+            w.z[i] = p2 * m + p * c + w.k[i];
+            w.dz[i] = 2.0 * p * m + c;
+        }
+    }
+
+    // Root of one mode at speed v from a predicted (p, k) and the previous eigenvector.
+    fn solve_tracked(
+        &self,
+        v: f64,
+        p_pred: c64,
+        previous: &[c64],
+        w: &mut Work,
+        fallbacks: &mut usize,
+    ) -> Result<Root, FlutterError> {
+        let k_pred = self.k_of(p_pred, v);
+        let oscillatory = p_pred.im > 1e-8 * p_pred.norm();
+        if self.settings.tracking == Tracking::Continuation && oscillatory {
+            if let Some(r) = self.solve_newton(v, p_pred, k_pred, w) {
+                if linalg::mac(&r.vec, previous) >= self.settings.mac_threshold {
+                    return Ok(r);
+                }
+            }
+            *fallbacks += 1;
+        }
+        self.solve_full(v, k_pred, previous, p_pred, w)
+    }
+
+    // det(E + ρV²K_s): zero at static divergence.
+    fn static_det(&self, v: f64, ks: &[f64]) -> f64 {
+        let e = &self.modal.stiffness.data;
+        let s = self.rho * v * v;
+        let m: Vec<f64> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
+        linalg::det_real(&m, self.n)
+    }
+}
+
+// Linear predictor p(V) from the last two roots of a mode.
+fn predict(hist: &[Root], speeds: &[f64], v: f64) -> c64 {
+    match hist.len() {
+        0 => c64::new(0.0, 0.0),
+        1 => hist[0].p,
+        len => {
+            let (r0, r1) = (&hist[len - 2], &hist[len - 1]);
+            let (v0, v1) = (speeds[len - 2], speeds[len - 1]);
+            let t = (v - v1) / (v1 - v0);
+            let p = r1.p + (r1.p - r0.p) * t;
+            // Keep a predicted oscillatory root oscillatory.
+            if r1.p.im > 0.0 && p.im <= 0.0 {
+                c64::new(p.re, r1.p.im)
+            } else {
+                p
+            }
+        }
+    }
+}
+
+/// Solve one morph state over the flight's speeds.
+pub fn solve_state(
+    modal: &ModalModel,
+    aero: &AeroSettings,
+    flight: &Flight,
+    settings: &SolverSettings,
+) -> Result<StateResult, FlutterError> {
+    flight.validate()?;
+    let ops = AeroOperators::new(modal, aero)?;
+    let n = modal.n();
+    let sys = System {
+        modal,
+        ops,
+        rho: flight.density,
+        n,
+        b: modal.semichord(),
+        settings: *settings,
+    };
+    let mut w = sys.work();
+    let speeds = &flight.speeds;
+    let ns = speeds.len();
+    let mut fallbacks = 0usize;
+    // history[mode] = roots at every speed so far.
+    let mut history: Vec<Vec<Root>> = vec![Vec::with_capacity(ns); n];
+    // First speed: start from the in-vacuo modes.
+    let v0 = speeds[0];
+    for r in 0..n {
+        let omega = modal.natural_frequencies[r];
+        let shape: Vec<c64> = (0..n)
+            .map(|i| c64::new(modal.mode_shapes.get(i, r), 0.0))
+            .collect();
+        let root = sys.solve_full(v0, omega * sys.b / v0, &shape, c64::new(0.0, omega), &mut w)?;
+        history[r].push(root);
+    }
+    for j in 1..ns {
+        let v = speeds[j];
+        for hist in history.iter_mut() {
+            let p_pred = predict(hist, speeds, v);
+            let prev = hist[j - 1].vec.clone();
+            let root = sys.solve_tracked(v, p_pred, &prev, &mut w, &mut fallbacks)?;
+            hist.push(root);
+        }
+        // Two modes on one root: redo them by full eigen-solution and MAC.
+        for a in 0..n {
+            for b in a + 1..n {
+                let (pa, pb) = (history[a][j].p, history[b][j].p);
+                if (pa - pb).norm() <= 1e-7 * pa.norm().max(pb.norm()) {
+                    for m in [a, b] {
+                        let prev = history[m][j - 1].clone();
+                        let p_pred = predict(&history[m][..j], speeds, v);
+                        history[m][j] =
+                            sys.solve_full(v, sys.k_of(p_pred, v), &prev.vec, p_pred, &mut w)?;
+                        fallbacks += 1;
+                    }
+                }
+            }
+        }
+    }
+    let mut points = Vec::with_capacity(ns * n);
+    let mut unconverged = 0;
+    for j in 0..ns {
+        for (r, hist) in history.iter().enumerate() {
+            let root = &hist[j];
+            if !root.converged {
+                unconverged += 1;
+            }
+            points.push(VgPoint {
+                mode: r,
+                speed: speeds[j],
+                damping: root.damping(),
+                frequency_rad_s: root.p.im,
+                k: root.k,
+                converged: root.converged,
+            });
+        }
+    }
+    // Flutter: first positive-to-non-positive damping change of an oscillatory mode, refined.
+    let mut crossings = Vec::new();
+    for (r, hist) in history.iter().enumerate() {
+        for j in 1..ns {
+            let (lo, hi) = (&hist[j - 1], &hist[j]);
+            let oscillatory = lo.p.im > 0.0 && hi.p.im > 0.0;
+            if oscillatory && lo.damping() > 0.0 && hi.damping() <= 0.0 {
+                let c = refine_crossing(&sys, r, (speeds[j - 1], lo), (speeds[j], hi), &mut w)?;
+                crossings.push(c);
+                break;
+            }
+        }
+    }
+    crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    let ks = sys.ops.static_stiffness();
+    let divergence = sweep_divergence(&sys, speeds, &ks.data);
+    let divergence_static = static_divergence(&sys, &ks.data)?;
+    Ok(StateResult {
+        points,
+        flutter: crossings.first().copied(),
+        crossings,
+        divergence,
+        divergence_static,
+        unconverged,
+        natural_frequencies_rad_s: modal.natural_frequencies.clone(),
+        lift_slope: sys.ops.lift_slope,
+        fallbacks,
+    })
+}
+
+// Illinois (modified regula falsi) on ζ(V) = 0 of one mode, each evaluation a p-k solution.
+fn refine_crossing(
+    sys: &System,
+    mode: usize,
+    lo: (f64, &Root),
+    hi: (f64, &Root),
+    w: &mut Work,
+) -> Result<Crossing, FlutterError> {
+    let (va, ra) = lo;
+    let (vb, rb) = hi;
+    let (mut a, mut fa) = (va, ra.damping());
+    let (mut b, mut fb) = (vb, rb.damping());
+    let mut best = rb.clone();
+    let mut best_v = vb;
+    let mut dummy = 0usize;
+    let tol = sys.settings.refine_tolerance;
+    for _ in 0..200 {
+        let mut c = b - fb * (b - a) / (fb - fa);
+        let (lo_v, hi_v) = (a.min(b), a.max(b));
+        if !(c > lo_v && c < hi_v) {
+            c = 0.5 * (a + b);
+        }
+        // Predictor: linear in V between the bracketing roots.
+        let t = (c - va) / (vb - va);
+        let p_pred = ra.p + (rb.p - ra.p) * t;
+        let root = sys.solve_tracked(c, p_pred, &ra.vec, w, &mut dummy)?;
+        let fc = root.damping();
+        best = root;
+        best_v = c;
+        if fc == 0.0 {
+            break;
+        }
+        if fc * fb < 0.0 {
+            a = b;
+            fa = fb;
+        } else {
+            fa *= 0.5;
+        }
+        b = c;
+        fb = fc;
+        if (b - a).abs() <= tol * b {
+            break;
+        }
+    }
+    Ok(Crossing {
+        speed: best_v,
+        frequency_rad_s: best.p.im,
+        k: best.k,
+        mode,
+    })
+}
+
+// First sign change of det(E + ρV²K_s) over the speeds, refined by bisection.
+fn sweep_divergence(sys: &System, speeds: &[f64], ks: &[f64]) -> Option<f64> {
+    let mut prev = sys.static_det(speeds[0], ks);
+    for w in speeds.windows(2) {
+        let d = sys.static_det(w[1], ks);
+        if prev.signum() != d.signum() || d == 0.0 {
+            let (mut a, mut b) = (w[0], w[1]);
+            let fa = prev;
+            for _ in 0..200 {
+                let m = 0.5 * (a + b);
+                let fm = sys.static_det(m, ks);
+                if fm.signum() == fa.signum() && fm != 0.0 {
+                    a = m;
+                } else {
+                    b = m;
+                }
+                if b - a <= sys.settings.refine_tolerance * b {
+                    break;
+                }
+            }
+            return Some(0.5 * (a + b));
+        }
+        prev = d;
+    }
+    None
+}
+
+// Lowest V with E + ρV²K_s singular: μ eigenvalue of E⁻¹K_s, real and negative, V = √(−1/(ρμ)).
+fn static_divergence(sys: &System, ks: &[f64]) -> Result<Option<f64>, FlutterError> {
+    let n = sys.n;
+    let mut x = ks.to_vec();
+    if !linalg::solve_real(&sys.modal.stiffness.data, n, &mut x, n) {
+        return Ok(None);
+    }
+    let m = faer::Mat::from_fn(n, n, |i, j| x[i * n + j]);
+    let mu = m.eigenvalues().map_err(|e| FlutterError::Eigen {
+        speed: 0.0,
+        reason: format!("divergence eigenvalues: {e:?}"),
+    })?;
+    Ok(mu
+        .iter()
+        .filter(|z| z.im.abs() <= 1e-9 * z.norm() && z.re < 0.0)
+        .map(|z| (-1.0 / (sys.rho * z.re)).sqrt())
+        .min_by(f64::total_cmp))
+}
+
+/// One morph state to solve: its structure and its aerodynamics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateInput {
+    /// The discretised structure.
+    pub modal: ModalModel,
+    /// The aerodynamic settings.
+    pub aero: AeroSettings,
+}
+
+/// Solve independent morph states on `threads` worker threads (0: all available cores);
+/// results are in input order.
+pub fn solve_states(
+    states: &[StateInput],
+    flight: &Flight,
+    settings: &SolverSettings,
+    threads: usize,
+) -> Vec<Result<StateResult, FlutterError>> {
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    }
+    .min(states.len().max(1));
+    if threads <= 1 {
+        return states
+            .iter()
+            .map(|s| solve_state(&s.modal, &s.aero, flight, settings))
+            .collect();
+    }
+    let next = AtomicUsize::new(0);
+    let mut results: Vec<Option<Result<StateResult, FlutterError>>> = vec![None; states.len()];
+    let chunks: Vec<Vec<(usize, Result<StateResult, FlutterError>)>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        if i >= states.len() {
+                            break;
+                        }
+                        let st = &states[i];
+                        mine.push((i, solve_state(&st.modal, &st.aero, flight, settings)));
+                    }
+                    mine
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_default())
+            .collect()
+    });
+    for (i, r) in chunks.into_iter().flatten() {
+        results[i] = Some(r);
+    }
+    results
+        .into_iter()
+        .map(|r| {
+            r.unwrap_or_else(|| {
+                Err(FlutterError::Eigen {
+                    speed: 0.0,
+                    reason: "worker thread panicked".into(),
+                })
+            })
+        })
+        .collect()
+}
