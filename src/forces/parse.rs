@@ -527,13 +527,13 @@ fn parse_fast(b: &[u8], pos: &mut usize) -> Option<f64> {
         _ => false,
     };
     let mut mant: u64 = 0;
-    let mut nd = 0u32;
+    let mut nd = 0usize;
     while p < n && b[p].is_ascii_digit() {
         mant = mant.wrapping_mul(10).wrapping_add(u64::from(b[p] - b'0'));
         nd += 1;
         p += 1;
     }
-    let mut frac = 0i32;
+    let mut frac = 0i64;
     if p < n && b[p] == b'.' {
         p += 1;
         while p < n && b[p].is_ascii_digit() {
@@ -546,7 +546,7 @@ fn parse_fast(b: &[u8], pos: &mut usize) -> Option<f64> {
     if nd == 0 || nd > 19 {
         return None;
     }
-    let mut e10 = 0i32;
+    let mut e10 = 0i64;
     if p < n && (b[p] | 0x20) == b'e' {
         p += 1;
         let eneg = match b.get(p) {
@@ -562,7 +562,7 @@ fn parse_fast(b: &[u8], pos: &mut usize) -> Option<f64> {
         };
         let st = p;
         while p < n && b[p].is_ascii_digit() && p - st < 5 {
-            e10 = e10 * 10 + i32::from(b[p] - b'0');
+            e10 = e10 * 10 + i64::from(b[p] - b'0');
             p += 1;
         }
         if p == st {
