@@ -649,19 +649,18 @@ fn locate(text: &str, field: &str) -> (Option<u64>, Option<u64>) {
                 expecting_key: true,
                 ..
             }) = stack.last()
+                && let Event::Scalar { value, .. } = &event
             {
-                if let Event::Scalar { value, .. } = &event {
-                    let name = value.to_string();
-                    if let Some(Frame::Map { key, expecting_key }) = stack.last_mut() {
-                        *key = Some(name);
-                        *expecting_key = false;
-                    }
-                    let path = current(&stack);
-                    if path == want {
-                        best = (Some(line), Some(col));
-                    }
-                    continue;
+                let name = value.to_string();
+                if let Some(Frame::Map { key, expecting_key }) = stack.last_mut() {
+                    *key = Some(name);
+                    *expecting_key = false;
                 }
+                let path = current(&stack);
+                if path == want {
+                    best = (Some(line), Some(col));
+                }
+                continue;
             }
             // It is a value (of a map entry or a sequence item).
             if let Some(Frame::Seq { .. }) = stack.last() {
@@ -856,21 +855,21 @@ impl Spec {
                 "at most 12 bending and 12 torsion modes are supported",
             ));
         }
-        if let WingSpec::TypicalSection(_) = self.wing {
-            if self.modes.bending != 1 || self.modes.torsion != 1 {
-                return Err(invalid(
-                    "modes",
-                    "a typical section has exactly 1 plunge (bending) and 1 pitch (torsion) mode",
-                ));
-            }
+        if let WingSpec::TypicalSection(_) = self.wing
+            && (self.modes.bending != 1 || self.modes.torsion != 1)
+        {
+            return Err(invalid(
+                "modes",
+                "a typical section has exactly 1 plunge (bending) and 1 pitch (torsion) mode",
+            ));
         }
-        if let Some(d) = &self.damping {
-            if !(d.ratio.is_finite() && (0.0..1.0).contains(&d.ratio)) {
-                return Err(invalid(
-                    "damping.ratio",
-                    format!("expected a damping ratio 0 ≤ ζ < 1, found {}", d.ratio),
-                ));
-            }
+        if let Some(d) = &self.damping
+            && !(d.ratio.is_finite() && (0.0..1.0).contains(&d.ratio))
+        {
+            return Err(invalid(
+                "damping.ratio",
+                format!("expected a damping ratio 0 ≤ ζ < 1, found {}", d.ratio),
+            ));
         }
         if self.aero.is_empty() {
             return Err(invalid("aero", "expected at least one aerodynamic variant"));
@@ -894,13 +893,13 @@ impl Spec {
                     format!("duplicate variant name `{}`", a.name),
                 ));
             }
-            if let Some(m) = a.m_thetadot {
-                if !m.is_finite() {
-                    return Err(invalid(
-                        format!("{f}.m_thetadot"),
-                        "expected a finite number",
-                    ));
-                }
+            if let Some(m) = a.m_thetadot
+                && !m.is_finite()
+            {
+                return Err(invalid(
+                    format!("{f}.m_thetadot"),
+                    "expected a finite number",
+                ));
             }
             if let Some(ls) = &a.lift_slope {
                 let lf = format!("{f}.lift_slope");
@@ -922,7 +921,7 @@ impl Spec {
                         for (j, p) in points.iter().enumerate() {
                             let pf = format!("{lf}.table.points[{j}]");
                             positive(&pf, p[1])?;
-                            if j > 0 && !(p[0] > points[j - 1][0]) {
+                            if j > 0 && p[0] <= points[j - 1][0] {
                                 return Err(invalid(pf, "expected spans in increasing order"));
                             }
                         }
@@ -999,30 +998,30 @@ impl CfdSpec {
                 "expected an angle of attack between −20° and 20°",
             ));
         }
-        if let Some(t) = w.taper {
-            if !(t.is_finite() && t > 0.0 && t <= 1.0) {
-                return Err(invalid(
-                    "cfd.wing.taper",
-                    "expected a taper ratio 0 < λ ≤ 1",
-                ));
-            }
+        if let Some(t) = w.taper
+            && !(t.is_finite() && t > 0.0 && t <= 1.0)
+        {
+            return Err(invalid(
+                "cfd.wing.taper",
+                "expected a taper ratio 0 < λ ≤ 1",
+            ));
         }
-        if let Some(s) = w.sweep_deg {
-            if !(s.is_finite() && s.abs() < 60.0) {
-                return Err(invalid(
-                    "cfd.wing.sweep_deg",
-                    "expected a sweep between −60° and 60°",
-                ));
-            }
+        if let Some(s) = w.sweep_deg
+            && !(s.is_finite() && s.abs() < 60.0)
+        {
+            return Err(invalid(
+                "cfd.wing.sweep_deg",
+                "expected a sweep between −60° and 60°",
+            ));
         }
         for (f, v) in [
             ("cfd.wing.chord_panels", w.chord_panels),
             ("cfd.wing.span_panels", w.span_panels),
         ] {
-            if let Some(n) = v {
-                if !(4..=2000).contains(&n) {
-                    return Err(invalid(f, "expected between 4 and 2000 panels"));
-                }
+            if let Some(n) = v
+                && !(4..=2000).contains(&n)
+            {
+                return Err(invalid(f, "expected between 4 and 2000 panels"));
             }
         }
         let m = &self.morph;
@@ -1080,18 +1079,18 @@ impl CfdSpec {
                 "expected a multiple of `time_step` that divides `cfd.morph.duration`",
             ));
         }
-        if let Some(p) = &self.parallel {
-            if !(1..=4096).contains(&p.np) {
-                return Err(invalid(
-                    "cfd.parallel.np",
-                    "expected between 1 and 4096 ranks",
-                ));
-            }
+        if let Some(p) = &self.parallel
+            && !(1..=4096).contains(&p.np)
+        {
+            return Err(invalid(
+                "cfd.parallel.np",
+                "expected between 1 and 4096 ranks",
+            ));
         }
-        if let Some(wdw) = self.slopes.window {
-            if !(wdw.is_finite() && wdw >= 0.0) {
-                return Err(invalid("cfd.slopes.window", "expected a window ≥ 0 s"));
-            }
+        if let Some(wdw) = self.slopes.window
+            && !(wdw.is_finite() && wdw >= 0.0)
+        {
+            return Err(invalid("cfd.slopes.window", "expected a window ≥ 0 s"));
         }
         if let Some(e) = self.slopes.evaluate_every {
             positive("cfd.slopes.evaluate_every", e)?;
