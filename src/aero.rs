@@ -296,24 +296,16 @@ impl AeroOperators {
         matches!(self.model, AeroModel::Theodorsen { .. })
     }
 
-    /// Add ρ-scaled aerodynamic matrices at speed V, reduced frequency k and C(k) = F + iG into
-    /// (m, c, k_mat), which hold the structural A, D, E on entry (p-k form: the imaginary part of
-    /// the harmonic load, i x̄ → ẋ/ω, becomes damping):
-    /// C w ≈ F(ḣ + Vθ + b(½−a)θ̇) + G[(b/k) θ̇ − (kV/b)(h + b(½−a)θ)], giving
-    /// K_a = V²(F b R_Ψ − G k S_w), B_a = V(B_nc + F b S_w + G (b²/k) R_Ψ), M_a = M_nc.
-    /// For k = 0 the G terms vanish (C(0) = 1). Quasi-steady: K_a = V² b R_Ψ, B_a = V(b R_Φ + B_qs).
-    pub fn add_to(
-        &self,
-        rho: f64,
-        v: f64,
-        k: f64,
-        ck: c64,
-        m: &mut [f64],
-        c: &mut [f64],
-        kk: &mut [f64],
-    ) {
+    /// Add ρ-scaled aerodynamic matrices at speed V with C(k) into (m, c, k_mat), which hold the
+    /// structural A, D, E on entry. p-k form with complex aerodynamics: the circulatory
+    /// downwash w = ḣ + Vθ + b(½−a)θ̇ is taken with the root p (w̄ = p h̄ + Vθ̄ + b(½−a)p θ̄) and
+    /// multiplied by the complex C(k), so that
+    /// K_a = V² C(k) b R_Ψ, B_a = V(B_nc + C(k) b S_w), M_a = M_nc (Theodorsen) and
+    /// K_a = V² b R_Ψ, B_a = V(b R_Φ + B_qs), M_a = 0 (quasi-steady). At Re p = 0 this is exactly
+    /// Theodorsen's harmonic load; unlike the real (Hassig) form it has no G(k)/k term, so it
+    /// stays continuous as k → 0 (C → 1) and heavily damped roots keep a consistent k.
+    pub fn add_to(&self, rho: f64, v: f64, ck: c64, m: &mut [f64], c: &mut [c64], kk: &mut [c64]) {
         let b = self.b;
-        let (f, g) = (ck.re, ck.im);
         let n2 = m.len();
         match self.model {
             AeroModel::QuasiSteady { .. } => {
@@ -324,17 +316,11 @@ impl AeroOperators {
                 }
             }
             AeroModel::Theodorsen { .. } => {
-                let gk = if k > 0.0 { g / k } else { 0.0 };
-                let g = if k > 0.0 { g } else { 0.0 };
-                let rv2 = rho * v * v;
-                let rv = rho * v;
+                let (sk, sc) = (ck * (rho * v * v * b), ck * (rho * v * b));
                 for i in 0..n2 {
                     m[i] += rho * self.m_nc.data[i];
-                    kk[i] += rv2 * (f * b * self.r_psi.data[i] - g * k * self.s_w.data[i]);
-                    c[i] += rv
-                        * (self.b_nc.data[i]
-                            + f * b * self.s_w.data[i]
-                            + gk * b * b * self.r_psi.data[i]);
+                    kk[i] += sk * self.r_psi.data[i];
+                    c[i] += sc * self.s_w.data[i] + rho * v * self.b_nc.data[i];
                 }
             }
         }

@@ -124,7 +124,7 @@ impl Default for SolverSettings {
     fn default() -> Self {
         Self {
             k_tolerance: 1e-9,
-            max_iterations: 100,
+            max_iterations: 50,
             mac_threshold: 0.9,
             refine_tolerance: 1e-9,
             tracking: Tracking::Continuation,
@@ -204,8 +204,8 @@ impl Root {
 
 struct Work {
     m: Vec<f64>,
-    c: Vec<f64>,
-    k: Vec<f64>,
+    c: Vec<c64>,
+    k: Vec<c64>,
     z: Vec<c64>,
     dz: Vec<c64>,
 }
@@ -225,8 +225,8 @@ impl<'a> System<'a> {
         let n2 = self.n * self.n;
         Work {
             m: vec![0.0; n2],
-            c: vec![0.0; n2],
-            k: vec![0.0; n2],
+            c: vec![c64::new(0.0, 0.0); n2],
+            k: vec![c64::new(0.0, 0.0); n2],
             z: vec![c64::new(0.0, 0.0); n2],
             dz: vec![c64::new(0.0, 0.0); n2],
         }
@@ -235,11 +235,15 @@ impl<'a> System<'a> {
     // M = A + ρM_a, C = D + ρB_a, K = E + ρK_a at (V, k).
     fn build(&self, v: f64, k: f64, w: &mut Work) {
         w.m.copy_from_slice(&self.modal.mass.data);
-        w.c.copy_from_slice(&self.modal.damping.data);
-        w.k.copy_from_slice(&self.modal.stiffness.data);
+        for (z, d) in w.c.iter_mut().zip(&self.modal.damping.data) {
+            *z = c64::new(*d, 0.0);
+        }
+        for (z, e) in w.k.iter_mut().zip(&self.modal.stiffness.data) {
+            *z = c64::new(*e, 0.0);
+        }
         let ck = self.ops.theodorsen(k);
         self.ops
-            .add_to(self.rho, v, k, ck, &mut w.m, &mut w.c, &mut w.k);
+            .add_to(self.rho, v, ck, &mut w.m, &mut w.c, &mut w.k);
     }
 
     // k = |Im p| b/V (0 for a real root).
@@ -258,18 +262,29 @@ impl<'a> System<'a> {
     // All roots with Im p ≥ 0 of the state-space matrix [[0, I], [−M⁻¹K, −M⁻¹C]], with q-parts.
     fn eigen(&self, v: f64, w: &Work) -> Result<Vec<(c64, Vec<c64>)>, FlutterError> {
         let n = self.n;
-        let mut mk = w.k.clone();
-        let mut mc = w.c.clone();
-        if !linalg::solve_real(&w.m, n, &mut mk, n) || !linalg::solve_real(&w.m, n, &mut mc, n) {
+        // M⁻¹ by solving M X = I.
+        let mut minv = vec![0.0; n * n];
+        for i in 0..n {
+            minv[i * n + i] = 1.0;
+        }
+        if !linalg::solve_real(&w.m, n, &mut minv, n) {
             return Err(FlutterError::SingularMass { speed: v });
         }
+        let prod = |a: &[c64], i: usize, j: usize| -> c64 {
+            let mut s = c64::new(0.0, 0.0);
+            for l in 0..n {
+                s += minv[i * n + l] * a[l * n + j];
+            }
+            s
+        };
+        let zero = c64::new(0.0, 0.0);
         let s = faer::Mat::from_fn(2 * n, 2 * n, |i, j| {
             if i < n {
-                if j == i + n { 1.0 } else { 0.0 }
+                if j == i + n { c64::new(1.0, 0.0) } else { zero }
             } else if j < n {
-                -mk[(i - n) * n + j]
+                -prod(&w.k, i - n, j)
             } else {
-                -mc[(i - n) * n + (j - n)]
+                -prod(&w.c, i - n, j - n)
             }
         });
         let evd = s.eigen().map_err(|e| FlutterError::Eigen {
@@ -301,7 +316,8 @@ impl<'a> System<'a> {
     ) -> Result<Root, FlutterError> {
         let mut k = k_start;
         let mut best = None;
-        for it in 0..self.settings.max_iterations {
+        let mut kit = KIteration::default();
+        for _ in 0..self.settings.max_iterations {
             self.build(v, k, w);
             let roots = self.eigen(v, w)?;
             let mut pick: Option<(f64, f64, usize)> = None;
@@ -334,8 +350,7 @@ impl<'a> System<'a> {
             if done {
                 break;
             }
-            // Plain fixed point first; under-relax if it has not settled.
-            k = if it < 20 { k_new } else { 0.5 * (k + k_new) };
+            k = kit.next(k, k_new);
         }
         best.ok_or(FlutterError::Eigen {
             speed: v,
@@ -348,6 +363,7 @@ impl<'a> System<'a> {
         let n = self.n;
         let mut p = p0;
         let mut k = k0;
+        let mut kit = KIteration::default();
         for _ in 0..self.settings.max_iterations {
             self.build(v, k, w);
             let mut ok = false;
@@ -373,8 +389,14 @@ impl<'a> System<'a> {
             if !ok {
                 return None;
             }
+            // With complex aerodynamics a root below the real axis belongs to C(−k) = C̄(k), not
+            // to this system: only a real root (Im p ≈ 0) is acceptable there.
             if p.im < 0.0 {
-                p = p.conj();
+                if p.im.abs() <= 1e-9 * p.norm() {
+                    p.im = 0.0;
+                } else {
+                    return None;
+                }
             }
             let k_new = self.k_of(p, v);
             if !self.ops.is_unsteady() || self.k_close(k_new, k) {
@@ -388,7 +410,7 @@ impl<'a> System<'a> {
                     converged: true,
                 });
             }
-            k = k_new;
+            k = kit.next(k, k_new);
         }
         None
     }
@@ -413,9 +435,14 @@ impl<'a> System<'a> {
         fallbacks: &mut usize,
     ) -> Result<Root, FlutterError> {
         let k_pred = self.k_of(p_pred, v);
-        let oscillatory = p_pred.im > 1e-8 * p_pred.norm();
-        if self.settings.tracking == Tracking::Continuation && oscillatory {
-            if let Some(r) = self.solve_newton(v, p_pred, k_pred, w) {
+        if self.settings.tracking == Tracking::Continuation {
+            // A real prediction is nudged off the axis so Newton can reach a complex root too.
+            let start = if p_pred.im > 1e-6 * p_pred.norm() {
+                p_pred
+            } else {
+                p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
+            };
+            if let Some(r) = self.solve_newton(v, start, k_pred, w) {
                 if linalg::mac(&r.vec, previous) >= self.settings.mac_threshold {
                     return Ok(r);
                 }
@@ -431,6 +458,30 @@ impl<'a> System<'a> {
         let s = self.rho * v * v;
         let m: Vec<f64> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
         linalg::det_real(&m, self.n)
+    }
+}
+
+/// The k update of the p-k iteration: a secant step on g(k) = Im(p(k))·b/V − k, clamped to
+/// k ≥ 0, after a first fixed-point step. Plain fixed-point iteration diverges for heavily
+/// damped, slow roots because C(k) has a logarithmic slope as k → 0 (dg/dk > 1 there).
+#[derive(Default)]
+struct KIteration {
+    last: Option<(f64, f64)>,
+}
+
+impl KIteration {
+    fn next(&mut self, k: f64, k_new: f64) -> f64 {
+        let g = k_new - k;
+        let proposal = match self.last {
+            Some((k0, g0)) if (g - g0).abs() > 0.0 => k - g * (k - k0) / (g - g0),
+            _ => k_new,
+        };
+        self.last = Some((k, g));
+        if proposal.is_finite() {
+            proposal.max(0.0)
+        } else {
+            k_new
+        }
     }
 }
 
