@@ -13,6 +13,10 @@
 //! k → 0 (C → 1) this reduces exactly to the quasi-steady lift with slope a_W, so both models
 //! share one static (divergence) stiffness.
 
+// Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
+// matrix code indexes several arrays with one loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 use faer::c64;
 use serde::Serialize;
 use thiserror::Error;

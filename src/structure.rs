@@ -7,6 +7,10 @@
 //! axis is h = Σ φ_i q_i (down positive) and the pitch θ = Σ ψ_j q_j is nose up positive.
 //! Generalised coordinates are ordered bending first, then torsion.
 
+// Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
+// matrix code indexes several arrays with one loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 use serde::Serialize;
 use thiserror::Error;
 

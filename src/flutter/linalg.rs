@@ -1,6 +1,10 @@
 //! Small dense linear algebra for the p-k inner loop (n ≤ a few tens, row-major slices), where
 //! a general-purpose library's set-up cost would dominate.
 
+// Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
+// matrix code indexes several arrays with one loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 use faer::c64;
 
 /// Solve `a x = rhs` in place for `ncols` right-hand sides stored row-major (n × ncols),

@@ -15,6 +15,10 @@
 //! checks the MAC of its null vector against the previous speed's eigenvector; a failed check,
 //! a non-oscillatory root or a Newton failure falls back to `FullEigen` for that point.
 
+// Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
+// matrix code indexes several arrays with one loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 pub mod linalg;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -442,10 +446,10 @@ impl<'a> System<'a> {
             } else {
                 p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
             };
-            if let Some(r) = self.solve_newton(v, start, k_pred, w) {
-                if linalg::mac(&r.vec, previous) >= self.settings.mac_threshold {
-                    return Ok(r);
-                }
+            if let Some(r) = self.solve_newton(v, start, k_pred, w)
+                && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
+            {
+                return Ok(r);
             }
             *fallbacks += 1;
         }
