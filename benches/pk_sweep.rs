@@ -5,6 +5,20 @@
 
 use std::time::Instant;
 
+// CPU time of the calling thread, s (immune to other processes sharing the cores).
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes into the valid timespec we pass.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 use pipeline::aero::{AeroModel, AeroSettings, LiftSlope, TheodorsenFunction};
 use pipeline::flutter::{Flight, SolverSettings, StateInput, solve_state, solve_states};
 use pipeline::structure::{Damping, ModeFamily, ModeSet, TelescopicWing, assemble, telescopic};
@@ -42,15 +56,18 @@ fn main() {
     let settings = SolverSettings::default();
     let repeats = 5;
     let mut best_single = f64::INFINITY;
+    let mut best_cpu = f64::INFINITY;
     let mut summary = Vec::new();
     for _ in 0..repeats {
         let t = Instant::now();
+        let cpu = thread_cpu_seconds();
         let inputs = states(&wing, &modes, &aero);
         let results: Vec<_> = inputs
             .iter()
             .map(|s| solve_state(&s.modal, &s.aero, &flight, &settings))
             .collect();
         best_single = best_single.min(t.elapsed().as_secs_f64());
+        best_cpu = best_cpu.min(thread_cpu_seconds() - cpu);
         summary = results;
     }
     let mut best_par = f64::INFINITY;
@@ -71,6 +88,7 @@ fn main() {
         best_single,
         best_single / points as f64 * 1e6
     );
+    println!("  single thread CPU time: {best_cpu:.4} s (wall time includes waiting for a core)");
     println!(
         "  parallel ({} threads): {:.4} s",
         std::thread::available_parallelism().map_or(1, |n| n.get()),

@@ -383,7 +383,7 @@ impl<'a> System<'a> {
                         if !(p.re.is_finite() && p.im.is_finite()) {
                             return None;
                         }
-                        if d.norm() <= 1e-13 * p.norm() {
+                        if d.norm_sqr() <= 1e-26 * p.norm_sqr() {
                             ok = true;
                             break;
                         }
@@ -419,6 +419,49 @@ impl<'a> System<'a> {
         None
     }
 
+    // Simultaneous iteration: one Newton step on det Z(p; k) per update k ← Im(p)·b/V. With a
+    // good predictor both settle in a few steps; None when it does not (caller falls back).
+    fn solve_newton_joint(&self, v: f64, p0: c64, k0: f64, w: &mut Work) -> Option<Root> {
+        let n = self.n;
+        let mut p = p0;
+        let mut k = k0;
+        let mut built_k = f64::NAN;
+        let mut kit = KIteration::default();
+        for _ in 0..12 {
+            if built_k != k {
+                self.build(v, k, w);
+                built_k = k;
+            }
+            self.fill_z(p, w);
+            let d = linalg::newton_step(&mut w.z, &mut w.dz, n).unwrap_or(c64::new(0.0, 0.0));
+            p -= d;
+            if !(p.re.is_finite() && p.im.is_finite()) || p.im < -1e-9 * p.norm() {
+                return None;
+            }
+            p.im = p.im.max(0.0);
+            let k_new = self.k_of(p, v);
+            let small_step = d.norm_sqr() <= 1e-22 * p.norm_sqr();
+            if small_step && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
+                let mut vec = vec![c64::new(0.0, 0.0); n];
+                self.fill_z(p, w);
+                linalg::null_vector(&mut w.z, n, &mut vec);
+                return Some(Root {
+                    p,
+                    k: k_new,
+                    vec,
+                    converged: true,
+                });
+            }
+            // Secant on k once p has settled for this k, plain substitution before.
+            k = if d.norm_sqr() <= 1e-12 * p.norm_sqr() {
+                kit.next(k, k_new)
+            } else {
+                k_new
+            };
+        }
+        None
+    }
+
     // Z = p²M + pC + K and Z' = 2pM + C from the built matrices.
     fn fill_z(&self, p: c64, w: &mut Work) {
         let p2 = p * p;
@@ -446,7 +489,10 @@ impl<'a> System<'a> {
             } else {
                 p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
             };
-            if let Some(r) = self.solve_newton(v, start, k_pred, w)
+            let found = self
+                .solve_newton_joint(v, start, k_pred, w)
+                .or_else(|| self.solve_newton(v, start, k_pred, w));
+            if let Some(r) = found
                 && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
             {
                 return Ok(r);
@@ -489,23 +535,32 @@ impl KIteration {
     }
 }
 
-// Linear predictor p(V) from the last two roots of a mode.
+// Predictor p(V) from the last roots of a mode: quadratic (Lagrange) through three, linear
+// through two.
 fn predict(hist: &[Root], speeds: &[f64], v: f64) -> c64 {
-    match hist.len() {
-        0 => c64::new(0.0, 0.0),
-        1 => hist[0].p,
-        len => {
-            let (r0, r1) = (&hist[len - 2], &hist[len - 1]);
-            let (v0, v1) = (speeds[len - 2], speeds[len - 1]);
-            let t = (v - v1) / (v1 - v0);
-            let p = r1.p + (r1.p - r0.p) * t;
-            // Keep a predicted oscillatory root oscillatory.
-            if r1.p.im > 0.0 && p.im <= 0.0 {
-                c64::new(p.re, r1.p.im)
-            } else {
-                p
-            }
+    let len = hist.len();
+    let p = match len {
+        0 => return c64::new(0.0, 0.0),
+        1 => return hist[0].p,
+        2 => {
+            let (v0, v1) = (speeds[0], speeds[1]);
+            hist[1].p + (hist[1].p - hist[0].p) * ((v - v1) / (v1 - v0))
         }
+        _ => {
+            let (x0, x1, x2) = (speeds[len - 3], speeds[len - 2], speeds[len - 1]);
+            let (y0, y1, y2) = (hist[len - 3].p, hist[len - 2].p, hist[len - 1].p);
+            let l0 = (v - x1) * (v - x2) / ((x0 - x1) * (x0 - x2));
+            let l1 = (v - x0) * (v - x2) / ((x1 - x0) * (x1 - x2));
+            let l2 = (v - x0) * (v - x1) / ((x2 - x0) * (x2 - x1));
+            y0 * l0 + y1 * l1 + y2 * l2
+        }
+    };
+    // Keep a predicted oscillatory root oscillatory.
+    let last = hist[len - 1].p;
+    if last.im > 0.0 && p.im <= 0.0 {
+        c64::new(p.re, last.im)
+    } else {
+        p
     }
 }
 
