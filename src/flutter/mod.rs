@@ -127,7 +127,7 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            k_tolerance: 1e-9,
+            k_tolerance: 1e-7,
             max_iterations: 50,
             mac_threshold: 0.9,
             refine_tolerance: 1e-9,
@@ -252,7 +252,7 @@ impl<'a> System<'a> {
 
     // k = |Im p| b/V (0 for a real root).
     fn k_of(&self, p: c64, v: f64) -> f64 {
-        if p.im.abs() <= 1e-12 * p.norm() {
+        if p.im * p.im <= 1e-24 * p.norm_sqr() {
             0.0
         } else {
             p.im.abs() * self.b / v
@@ -435,7 +435,9 @@ impl<'a> System<'a> {
             self.fill_z(p, w);
             let d = linalg::newton_step(&mut w.z, &mut w.dz, n).unwrap_or(c64::new(0.0, 0.0));
             p -= d;
-            if !(p.re.is_finite() && p.im.is_finite()) || p.im < -1e-9 * p.norm() {
+            if !(p.re.is_finite() && p.im.is_finite())
+                || (p.im < 0.0 && p.im * p.im > 1e-18 * p.norm_sqr())
+            {
                 return None;
             }
             p.im = p.im.max(0.0);
@@ -484,7 +486,7 @@ impl<'a> System<'a> {
         let k_pred = self.k_of(p_pred, v);
         if self.settings.tracking == Tracking::Continuation {
             // A real prediction is nudged off the axis so Newton can reach a complex root too.
-            let start = if p_pred.im > 1e-6 * p_pred.norm() {
+            let start = if p_pred.im > 0.0 && p_pred.im * p_pred.im > 1e-12 * p_pred.norm_sqr() {
                 p_pred
             } else {
                 p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
