@@ -376,3 +376,31 @@ fn bad_inputs_are_errors_not_panics() {
     };
     assert!(uniform(&neg).is_err());
 }
+
+#[test]
+fn modal_structural_damping_appears_in_vacuo() {
+    // At V → 0 the p-k damping of each mode is the prescribed modal ratio ζ (or g/2); the
+    // aerodynamic share ρVb a_W/(2mω) is below 1e-5 at V = 1e-4 b ω_θ. Quasi-steady aerodynamics
+    // (Theodorsen's apparent mass, 1/μ = 5 % of the mass, would lower ζ by about 2.5 %).
+    let ts = TypicalSection::hodges_pierce();
+    let aero = quasi_steady();
+    let flight = Flight::linspace(1.0, 1e-4, 2e-4, 2);
+    for (damping, zeta) in [
+        (
+            Damping::ModalRatio {
+                ratios: vec![0.02, 0.03],
+            },
+            [0.02, 0.03],
+        ),
+        (Damping::Structural { g: 0.04 }, [0.02, 0.02]),
+    ] {
+        let modal = ts.to_modal(&damping).unwrap();
+        let r = solve_state(&modal, &aero, &flight, &SolverSettings::default()).unwrap();
+        for p in r.points.iter().take(2) {
+            assert!(
+                (p.damping - zeta[p.mode]).abs() < 1e-4,
+                "{damping:?}: {p:?}"
+            );
+        }
+    }
+}
