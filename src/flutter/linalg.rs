@@ -148,6 +148,49 @@ pub fn newton_step(z: &mut [c64], dz: &mut [c64], n: usize) -> Option<c64> {
     Some(trace.inv())
 }
 
+/// Solve `z x = rhs` in place (complex, partial pivoting; `z` is destroyed). Returns false if
+/// `z` is exactly singular.
+pub fn solve_complex(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
+    for col in 0..n {
+        let mut piv = col;
+        let mut best = z[col * n + col].norm_sqr();
+        for r in col + 1..n {
+            let v = z[r * n + col].norm_sqr();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return false;
+        }
+        if piv != col {
+            for j in col..n {
+                z.swap(col * n + j, piv * n + j);
+            }
+            rhs.swap(col, piv);
+        }
+        let inv = z[col * n + col].inv();
+        for r in col + 1..n {
+            let f = z[r * n + col] * inv;
+            for j in col + 1..n {
+                let t = z[col * n + j];
+                z[r * n + j] -= f * t;
+            }
+            let t = rhs[col];
+            rhs[r] -= f * t;
+        }
+    }
+    for col in (0..n).rev() {
+        let mut s = rhs[col];
+        for k in col + 1..n {
+            s -= z[col * n + k] * rhs[k];
+        }
+        rhs[col] = s / z[col * n + col];
+    }
+    true
+}
+
 /// A null vector of a (numerically) singular complex matrix: full-pivot LU, the smallest
 /// pivot is last; solve U y = 0 with y_last = 1 and undo the column permutation.
 pub fn null_vector(z: &mut [c64], n: usize, out: &mut [c64]) {

@@ -10,10 +10,16 @@
 //! Two ways to find each mode's root ([`Tracking`]): `FullEigen` solves the whole 2n×2n
 //! state-space eigenproblem (faer) in every k iteration and picks the eigenvalue whose
 //! eigenvector best matches (MAC) the mode's eigenvector at the previous speed.
-//! `Continuation` (default) predicts the root from the previous speeds and converges it with
-//! Newton's method on det(p²M + pC + K) (eigenvalue-only work inside the k iteration), then
-//! checks the MAC of its null vector against the previous speed's eigenvector; a failed check,
-//! a non-oscillatory root or a Newton failure falls back to `FullEigen` for that point.
+//! `Continuation` (default) predicts the root from the previous speeds (quadratic in V) and
+//! converges it jointly with k by Ruhe's nonlinear inverse iteration on Z(p) = p²M + pC + K
+//! (Newton for the eigenpair: one small complex LU per step, the eigenvector comes with it;
+//! Newton on det Z(p) is the second try), then checks the MAC of its eigenvector against the
+//! previous speed's; a failed check or a failed iteration falls back to `FullEigen` for that
+//! point (counted in [`StateResult::fallbacks`]).
+//!
+//! The aerodynamic load uses the complex form (C(k) times the downwash taken with p, see
+//! [`crate::aero::AeroOperators::add_to`]): identical to Theodorsen at zero damping, hence at
+//! the flutter point, and continuous as k → 0 so that heavily damped roots converge too.
 
 // Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
 // matrix code indexes several arrays with one loop variable.
@@ -435,8 +441,10 @@ impl<'a> System<'a> {
             self.fill_z(p, w);
             let d = linalg::newton_step(&mut w.z, &mut w.dz, n).unwrap_or(c64::new(0.0, 0.0));
             p -= d;
+            // A nearly real root slightly below the axis is the k → 0 limit of a real root: put it
+            // on the axis (k = 0 then makes the matrices real); a root far below is rejected.
             if !(p.re.is_finite() && p.im.is_finite())
-                || (p.im < 0.0 && p.im * p.im > 1e-18 * p.norm_sqr())
+                || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
             {
                 return None;
             }
@@ -456,6 +464,83 @@ impl<'a> System<'a> {
             }
             // Secant on k once p has settled for this k, plain substitution before.
             k = if d.norm_sqr() <= 1e-12 * p.norm_sqr() {
+                kit.next(k, k_new)
+            } else {
+                k_new
+            };
+        }
+        None
+    }
+
+    // Ruhe's nonlinear inverse iteration (Newton for the eigenpair), jointly with k ← Im(p)·b/V:
+    // u = Z(p)⁻¹ Z'(p) x, p ← p − x_s/u_s, x ← u/u_s with x normalised at its largest entry s.
+    // One LU per step and the eigenvector comes with it. None when it does not settle.
+    fn solve_inverse_iteration(
+        &self,
+        v: f64,
+        p0: c64,
+        k0: f64,
+        x0: &[c64],
+        w: &mut Work,
+    ) -> Option<Root> {
+        let n = self.n;
+        let s = (0..n).max_by(|&a, &b| x0[a].norm_sqr().total_cmp(&x0[b].norm_sqr()))?;
+        if x0[s].norm_sqr() == 0.0 {
+            return None;
+        }
+        let scale = x0[s].inv();
+        let mut x: Vec<c64> = x0.iter().map(|&c| c * scale).collect();
+        let mut u = vec![c64::new(0.0, 0.0); n];
+        let (mut p, mut k) = (p0, k0);
+        let mut built_k = f64::NAN;
+        let mut kit = KIteration::default();
+        for _ in 0..16 {
+            if built_k != k {
+                self.build(v, k, w);
+                built_k = k;
+            }
+            // Z into w.z and u = Z' x.
+            let p2 = p * p;
+            for i in 0..n {
+                let mut acc = c64::new(0.0, 0.0);
+                for j in 0..n {
+                    let idx = i * n + j;
+                    let (m, c) = (w.m[idx], w.c[idx]);
+                    w.z[idx] = p2 * m + p * c + w.k[idx];
+                    acc += (2.0 * p * m + c) * x[j];
+                }
+                u[i] = acc;
+            }
+            let d = if linalg::solve_complex(&mut w.z, &mut u, n) && u[s].norm_sqr() > 0.0 {
+                let inv = u[s].inv();
+                for (xi, ui) in x.iter_mut().zip(&u) {
+                    *xi = ui * inv;
+                }
+                inv
+            } else {
+                c64::new(0.0, 0.0)
+            };
+            p -= d;
+            // A nearly real root slightly below the axis is the k → 0 limit of a real root: put it
+            // on the axis (k = 0 then makes the matrices real); a root far below is rejected.
+            if !(p.re.is_finite() && p.im.is_finite())
+                || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
+            {
+                return None;
+            }
+            p.im = p.im.max(0.0);
+            let k_new = self.k_of(p, v);
+            let dn = d.norm_sqr();
+            // Quadratic convergence: after a step of relative size 1e-8 the error is ~1e-16.
+            if dn <= 1e-16 * p.norm_sqr() && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
+                return Some(Root {
+                    p,
+                    k: k_new,
+                    vec: x,
+                    converged: true,
+                });
+            }
+            k = if dn <= 1e-12 * p.norm_sqr() {
                 kit.next(k, k_new)
             } else {
                 k_new
@@ -492,7 +577,8 @@ impl<'a> System<'a> {
                 p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
             };
             let found = self
-                .solve_newton_joint(v, start, k_pred, w)
+                .solve_inverse_iteration(v, start, k_pred, previous, w)
+                .or_else(|| self.solve_newton_joint(v, start, k_pred, w))
                 .or_else(|| self.solve_newton(v, start, k_pred, w));
             if let Some(r) = found
                 && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
