@@ -216,7 +216,7 @@ pub struct AeroSettings {
 }
 
 /// Constant aerodynamic operator matrices of one state (per unit density), combined per
-/// speed and reduced frequency by [`AeroOperators::assemble`].
+/// speed and reduced frequency by [`AeroOperators::add_to`].
 #[derive(Debug, Clone)]
 pub struct AeroOperators {
     /// The model.
