@@ -531,8 +531,8 @@ impl<'a> System<'a> {
             p.im = p.im.max(0.0);
             let k_new = self.k_of(p, v);
             let dn = d.norm_sqr();
-            // Quadratic convergence: after a step of relative size 1e-8 the error is ~1e-16.
-            if dn <= 1e-16 * p.norm_sqr() && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
+            // Quadratic convergence: after a step of relative size 1e-6 the error is ~1e-12.
+            if dn <= 1e-12 * p.norm_sqr() && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
                 return Some(Root {
                     p,
                     k: k_new,
