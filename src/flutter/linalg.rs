@@ -1,6 +1,10 @@
 //! Small dense linear algebra for the p-k inner loop (n ≤ a few tens, row-major slices), where
 //! a general-purpose library's set-up cost would dominate.
 
+// Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
+// matrix code indexes several arrays with one loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 use faer::c64;
 
 /// Solve `a x = rhs` in place for `ncols` right-hand sides stored row-major (n × ncols),
@@ -142,6 +146,49 @@ pub fn newton_step(z: &mut [c64], dz: &mut [c64], n: usize) -> Option<c64> {
         return None;
     }
     Some(trace.inv())
+}
+
+/// Solve `z x = rhs` in place (complex, partial pivoting; `z` is destroyed). Returns false if
+/// `z` is exactly singular.
+pub fn solve_complex(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
+    for col in 0..n {
+        let mut piv = col;
+        let mut best = z[col * n + col].norm_sqr();
+        for r in col + 1..n {
+            let v = z[r * n + col].norm_sqr();
+            if v > best {
+                best = v;
+                piv = r;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return false;
+        }
+        if piv != col {
+            for j in col..n {
+                z.swap(col * n + j, piv * n + j);
+            }
+            rhs.swap(col, piv);
+        }
+        let inv = z[col * n + col].inv();
+        for r in col + 1..n {
+            let f = z[r * n + col] * inv;
+            for j in col + 1..n {
+                let t = z[col * n + j];
+                z[r * n + j] -= f * t;
+            }
+            let t = rhs[col];
+            rhs[r] -= f * t;
+        }
+    }
+    for col in (0..n).rev() {
+        let mut s = rhs[col];
+        for k in col + 1..n {
+            s -= z[col * n + k] * rhs[k];
+        }
+        rhs[col] = s / z[col * n + col];
+    }
+    true
 }
 
 /// A null vector of a (numerically) singular complex matrix: full-pivot LU, the smallest

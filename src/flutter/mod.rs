@@ -10,10 +10,20 @@
 //! Two ways to find each mode's root ([`Tracking`]): `FullEigen` solves the whole 2n×2n
 //! state-space eigenproblem (faer) in every k iteration and picks the eigenvalue whose
 //! eigenvector best matches (MAC) the mode's eigenvector at the previous speed.
-//! `Continuation` (default) predicts the root from the previous speeds and converges it with
-//! Newton's method on det(p²M + pC + K) (eigenvalue-only work inside the k iteration), then
-//! checks the MAC of its null vector against the previous speed's eigenvector; a failed check,
-//! a non-oscillatory root or a Newton failure falls back to `FullEigen` for that point.
+//! `Continuation` (default) predicts the root from the previous speeds (quadratic in V) and
+//! converges it jointly with k by Ruhe's nonlinear inverse iteration on Z(p) = p²M + pC + K
+//! (Newton for the eigenpair: one small complex LU per step, the eigenvector comes with it;
+//! Newton on det Z(p) is the second try), then checks the MAC of its eigenvector against the
+//! previous speed's; a failed check or a failed iteration falls back to `FullEigen` for that
+//! point (counted in [`StateResult::fallbacks`]).
+//!
+//! The aerodynamic load uses the complex form (C(k) times the downwash taken with p, see
+//! [`crate::aero::AeroOperators::add_to`]): identical to Theodorsen at zero damping, hence at
+//! the flutter point, and continuous as k → 0 so that heavily damped roots converge too.
+
+// Comparisons are written `!(x > 0.0)` on purpose so that NaN fails them; the small dense
+// matrix code indexes several arrays with one loop variable.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod linalg;
 
@@ -123,8 +133,8 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            k_tolerance: 1e-9,
-            max_iterations: 100,
+            k_tolerance: 1e-7,
+            max_iterations: 50,
             mac_threshold: 0.9,
             refine_tolerance: 1e-9,
             tracking: Tracking::Continuation,
@@ -204,8 +214,8 @@ impl Root {
 
 struct Work {
     m: Vec<f64>,
-    c: Vec<f64>,
-    k: Vec<f64>,
+    c: Vec<c64>,
+    k: Vec<c64>,
     z: Vec<c64>,
     dz: Vec<c64>,
 }
@@ -225,8 +235,8 @@ impl<'a> System<'a> {
         let n2 = self.n * self.n;
         Work {
             m: vec![0.0; n2],
-            c: vec![0.0; n2],
-            k: vec![0.0; n2],
+            c: vec![c64::new(0.0, 0.0); n2],
+            k: vec![c64::new(0.0, 0.0); n2],
             z: vec![c64::new(0.0, 0.0); n2],
             dz: vec![c64::new(0.0, 0.0); n2],
         }
@@ -235,16 +245,20 @@ impl<'a> System<'a> {
     // M = A + ρM_a, C = D + ρB_a, K = E + ρK_a at (V, k).
     fn build(&self, v: f64, k: f64, w: &mut Work) {
         w.m.copy_from_slice(&self.modal.mass.data);
-        w.c.copy_from_slice(&self.modal.damping.data);
-        w.k.copy_from_slice(&self.modal.stiffness.data);
+        for (z, d) in w.c.iter_mut().zip(&self.modal.damping.data) {
+            *z = c64::new(*d, 0.0);
+        }
+        for (z, e) in w.k.iter_mut().zip(&self.modal.stiffness.data) {
+            *z = c64::new(*e, 0.0);
+        }
         let ck = self.ops.theodorsen(k);
         self.ops
-            .add_to(self.rho, v, k, ck, &mut w.m, &mut w.c, &mut w.k);
+            .add_to(self.rho, v, ck, &mut w.m, &mut w.c, &mut w.k);
     }
 
     // k = |Im p| b/V (0 for a real root).
     fn k_of(&self, p: c64, v: f64) -> f64 {
-        if p.im.abs() <= 1e-12 * p.norm() {
+        if p.im * p.im <= 1e-24 * p.norm_sqr() {
             0.0
         } else {
             p.im.abs() * self.b / v
@@ -258,18 +272,29 @@ impl<'a> System<'a> {
     // All roots with Im p ≥ 0 of the state-space matrix [[0, I], [−M⁻¹K, −M⁻¹C]], with q-parts.
     fn eigen(&self, v: f64, w: &Work) -> Result<Vec<(c64, Vec<c64>)>, FlutterError> {
         let n = self.n;
-        let mut mk = w.k.clone();
-        let mut mc = w.c.clone();
-        if !linalg::solve_real(&w.m, n, &mut mk, n) || !linalg::solve_real(&w.m, n, &mut mc, n) {
+        // M⁻¹ by solving M X = I.
+        let mut minv = vec![0.0; n * n];
+        for i in 0..n {
+            minv[i * n + i] = 1.0;
+        }
+        if !linalg::solve_real(&w.m, n, &mut minv, n) {
             return Err(FlutterError::SingularMass { speed: v });
         }
+        let prod = |a: &[c64], i: usize, j: usize| -> c64 {
+            let mut s = c64::new(0.0, 0.0);
+            for l in 0..n {
+                s += minv[i * n + l] * a[l * n + j];
+            }
+            s
+        };
+        let zero = c64::new(0.0, 0.0);
         let s = faer::Mat::from_fn(2 * n, 2 * n, |i, j| {
             if i < n {
-                if j == i + n { 1.0 } else { 0.0 }
+                if j == i + n { c64::new(1.0, 0.0) } else { zero }
             } else if j < n {
-                -mk[(i - n) * n + j]
+                -prod(&w.k, i - n, j)
             } else {
-                -mc[(i - n) * n + (j - n)]
+                -prod(&w.c, i - n, j - n)
             }
         });
         let evd = s.eigen().map_err(|e| FlutterError::Eigen {
@@ -301,7 +326,8 @@ impl<'a> System<'a> {
     ) -> Result<Root, FlutterError> {
         let mut k = k_start;
         let mut best = None;
-        for it in 0..self.settings.max_iterations {
+        let mut kit = KIteration::default();
+        for _ in 0..self.settings.max_iterations {
             self.build(v, k, w);
             let roots = self.eigen(v, w)?;
             let mut pick: Option<(f64, f64, usize)> = None;
@@ -334,8 +360,7 @@ impl<'a> System<'a> {
             if done {
                 break;
             }
-            // Plain fixed point first; under-relax if it has not settled.
-            k = if it < 20 { k_new } else { 0.5 * (k + k_new) };
+            k = kit.next(k, k_new);
         }
         best.ok_or(FlutterError::Eigen {
             speed: v,
@@ -348,6 +373,7 @@ impl<'a> System<'a> {
         let n = self.n;
         let mut p = p0;
         let mut k = k0;
+        let mut kit = KIteration::default();
         for _ in 0..self.settings.max_iterations {
             self.build(v, k, w);
             let mut ok = false;
@@ -363,7 +389,7 @@ impl<'a> System<'a> {
                         if !(p.re.is_finite() && p.im.is_finite()) {
                             return None;
                         }
-                        if d.norm() <= 1e-13 * p.norm() {
+                        if d.norm_sqr() <= 1e-26 * p.norm_sqr() {
                             ok = true;
                             break;
                         }
@@ -373,8 +399,14 @@ impl<'a> System<'a> {
             if !ok {
                 return None;
             }
+            // With complex aerodynamics a root below the real axis belongs to C(−k) = C̄(k), not
+            // to this system: only a real root (Im p ≈ 0) is acceptable there.
             if p.im < 0.0 {
-                p = p.conj();
+                if p.im.abs() <= 1e-9 * p.norm() {
+                    p.im = 0.0;
+                } else {
+                    return None;
+                }
             }
             let k_new = self.k_of(p, v);
             if !self.ops.is_unsteady() || self.k_close(k_new, k) {
@@ -388,7 +420,131 @@ impl<'a> System<'a> {
                     converged: true,
                 });
             }
-            k = k_new;
+            k = kit.next(k, k_new);
+        }
+        None
+    }
+
+    // Simultaneous iteration: one Newton step on det Z(p; k) per update k ← Im(p)·b/V. With a
+    // good predictor both settle in a few steps; None when it does not (caller falls back).
+    fn solve_newton_joint(&self, v: f64, p0: c64, k0: f64, w: &mut Work) -> Option<Root> {
+        let n = self.n;
+        let mut p = p0;
+        let mut k = k0;
+        let mut built_k = f64::NAN;
+        let mut kit = KIteration::default();
+        for _ in 0..12 {
+            if built_k != k {
+                self.build(v, k, w);
+                built_k = k;
+            }
+            self.fill_z(p, w);
+            let d = linalg::newton_step(&mut w.z, &mut w.dz, n).unwrap_or(c64::new(0.0, 0.0));
+            p -= d;
+            // A nearly real root slightly below the axis is the k → 0 limit of a real root: put it
+            // on the axis (k = 0 then makes the matrices real); a root far below is rejected.
+            if !(p.re.is_finite() && p.im.is_finite())
+                || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
+            {
+                return None;
+            }
+            p.im = p.im.max(0.0);
+            let k_new = self.k_of(p, v);
+            let small_step = d.norm_sqr() <= 1e-22 * p.norm_sqr();
+            if small_step && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
+                let mut vec = vec![c64::new(0.0, 0.0); n];
+                self.fill_z(p, w);
+                linalg::null_vector(&mut w.z, n, &mut vec);
+                return Some(Root {
+                    p,
+                    k: k_new,
+                    vec,
+                    converged: true,
+                });
+            }
+            // Secant on k once p has settled for this k, plain substitution before.
+            k = if d.norm_sqr() <= 1e-12 * p.norm_sqr() {
+                kit.next(k, k_new)
+            } else {
+                k_new
+            };
+        }
+        None
+    }
+
+    // Ruhe's nonlinear inverse iteration (Newton for the eigenpair), jointly with k ← Im(p)·b/V:
+    // u = Z(p)⁻¹ Z'(p) x, p ← p − x_s/u_s, x ← u/u_s with x normalised at its largest entry s.
+    // One LU per step and the eigenvector comes with it. None when it does not settle.
+    fn solve_inverse_iteration(
+        &self,
+        v: f64,
+        p0: c64,
+        k0: f64,
+        x0: &[c64],
+        w: &mut Work,
+    ) -> Option<Root> {
+        let n = self.n;
+        let s = (0..n).max_by(|&a, &b| x0[a].norm_sqr().total_cmp(&x0[b].norm_sqr()))?;
+        if x0[s].norm_sqr() == 0.0 {
+            return None;
+        }
+        let scale = x0[s].inv();
+        let mut x: Vec<c64> = x0.iter().map(|&c| c * scale).collect();
+        let mut u = vec![c64::new(0.0, 0.0); n];
+        let (mut p, mut k) = (p0, k0);
+        let mut built_k = f64::NAN;
+        let mut kit = KIteration::default();
+        for _ in 0..16 {
+            if built_k != k {
+                self.build(v, k, w);
+                built_k = k;
+            }
+            // Z into w.z and u = Z' x.
+            let p2 = p * p;
+            for i in 0..n {
+                let mut acc = c64::new(0.0, 0.0);
+                for j in 0..n {
+                    let idx = i * n + j;
+                    let (m, c) = (w.m[idx], w.c[idx]);
+                    w.z[idx] = p2 * m + p * c + w.k[idx];
+                    acc += (2.0 * p * m + c) * x[j];
+                }
+                u[i] = acc;
+            }
+            let d = if linalg::solve_complex(&mut w.z, &mut u, n) && u[s].norm_sqr() > 0.0 {
+                let inv = u[s].inv();
+                for (xi, ui) in x.iter_mut().zip(&u) {
+                    *xi = ui * inv;
+                }
+                inv
+            } else {
+                c64::new(0.0, 0.0)
+            };
+            p -= d;
+            // A nearly real root slightly below the axis is the k → 0 limit of a real root: put it
+            // on the axis (k = 0 then makes the matrices real); a root far below is rejected.
+            if !(p.re.is_finite() && p.im.is_finite())
+                || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
+            {
+                return None;
+            }
+            p.im = p.im.max(0.0);
+            let k_new = self.k_of(p, v);
+            let dn = d.norm_sqr();
+            // Quadratic convergence: after a step of relative size 1e-6 the error is ~1e-12.
+            if dn <= 1e-12 * p.norm_sqr() && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
+                return Some(Root {
+                    p,
+                    k: k_new,
+                    vec: x,
+                    converged: true,
+                });
+            }
+            k = if dn <= 1e-12 * p.norm_sqr() {
+                kit.next(k, k_new)
+            } else {
+                k_new
+            };
         }
         None
     }
@@ -413,12 +569,21 @@ impl<'a> System<'a> {
         fallbacks: &mut usize,
     ) -> Result<Root, FlutterError> {
         let k_pred = self.k_of(p_pred, v);
-        let oscillatory = p_pred.im > 1e-8 * p_pred.norm();
-        if self.settings.tracking == Tracking::Continuation && oscillatory {
-            if let Some(r) = self.solve_newton(v, p_pred, k_pred, w) {
-                if linalg::mac(&r.vec, previous) >= self.settings.mac_threshold {
-                    return Ok(r);
-                }
+        if self.settings.tracking == Tracking::Continuation {
+            // A real prediction is nudged off the axis so Newton can reach a complex root too.
+            let start = if p_pred.im > 0.0 && p_pred.im * p_pred.im > 1e-12 * p_pred.norm_sqr() {
+                p_pred
+            } else {
+                p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
+            };
+            let found = self
+                .solve_inverse_iteration(v, start, k_pred, previous, w)
+                .or_else(|| self.solve_newton_joint(v, start, k_pred, w))
+                .or_else(|| self.solve_newton(v, start, k_pred, w));
+            if let Some(r) = found
+                && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
+            {
+                return Ok(r);
             }
             *fallbacks += 1;
         }
@@ -434,23 +599,56 @@ impl<'a> System<'a> {
     }
 }
 
-// Linear predictor p(V) from the last two roots of a mode.
-fn predict(hist: &[Root], speeds: &[f64], v: f64) -> c64 {
-    match hist.len() {
-        0 => c64::new(0.0, 0.0),
-        1 => hist[0].p,
-        len => {
-            let (r0, r1) = (&hist[len - 2], &hist[len - 1]);
-            let (v0, v1) = (speeds[len - 2], speeds[len - 1]);
-            let t = (v - v1) / (v1 - v0);
-            let p = r1.p + (r1.p - r0.p) * t;
-            // Keep a predicted oscillatory root oscillatory.
-            if r1.p.im > 0.0 && p.im <= 0.0 {
-                c64::new(p.re, r1.p.im)
-            } else {
-                p
-            }
+/// The k update of the p-k iteration: a secant step on g(k) = Im(p(k))·b/V − k, clamped to
+/// k ≥ 0, after a first fixed-point step. Plain fixed-point iteration diverges for heavily
+/// damped, slow roots because C(k) has a logarithmic slope as k → 0 (dg/dk > 1 there).
+#[derive(Default)]
+struct KIteration {
+    last: Option<(f64, f64)>,
+}
+
+impl KIteration {
+    fn next(&mut self, k: f64, k_new: f64) -> f64 {
+        let g = k_new - k;
+        let proposal = match self.last {
+            Some((k0, g0)) if (g - g0).abs() > 0.0 => k - g * (k - k0) / (g - g0),
+            _ => k_new,
+        };
+        self.last = Some((k, g));
+        if proposal.is_finite() {
+            proposal.max(0.0)
+        } else {
+            k_new
         }
+    }
+}
+
+// Predictor p(V) from the last roots of a mode: quadratic (Lagrange) through three, linear
+// through two.
+fn predict(hist: &[Root], speeds: &[f64], v: f64) -> c64 {
+    let len = hist.len();
+    let p = match len {
+        0 => return c64::new(0.0, 0.0),
+        1 => return hist[0].p,
+        2 => {
+            let (v0, v1) = (speeds[0], speeds[1]);
+            hist[1].p + (hist[1].p - hist[0].p) * ((v - v1) / (v1 - v0))
+        }
+        _ => {
+            let (x0, x1, x2) = (speeds[len - 3], speeds[len - 2], speeds[len - 1]);
+            let (y0, y1, y2) = (hist[len - 3].p, hist[len - 2].p, hist[len - 1].p);
+            let l0 = (v - x1) * (v - x2) / ((x0 - x1) * (x0 - x2));
+            let l1 = (v - x0) * (v - x2) / ((x1 - x0) * (x1 - x2));
+            let l2 = (v - x0) * (v - x1) / ((x2 - x0) * (x2 - x1));
+            y0 * l0 + y1 * l1 + y2 * l2
+        }
+    };
+    // Keep a predicted oscillatory root oscillatory.
+    let last = hist[len - 1].p;
+    if last.im > 0.0 && p.im <= 0.0 {
+        c64::new(p.re, last.im)
+    } else {
+        p
     }
 }
 

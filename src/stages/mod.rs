@@ -18,7 +18,7 @@
 //! use serde_json::json;
 //!
 //! let mesh = FnStage::new("mesh", &[], json!({"cfd": {"mesh": {"surface_level": 3}}}), |ctx| {
-//!     let job = ctx.job("blockMesh", &[], &ctx.work.join("case")).end_time(0.0);
+//!     let job = ctx.job("blockMesh", &[], &ctx.work.join("case"), &[]).end_time(0.0);
 //!     let done = ctx.run_job(&job)?;
 //!     Ok(json!({"log": done.log}))
 //! })
