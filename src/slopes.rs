@@ -302,7 +302,9 @@ pub fn eval_times(eval: &EvalTimes, first: f64, last: f64) -> Result<Vec<f64>, S
             let k0 = (first / step - 1e-9).ceil() as i64;
             let k1 = (last / step + 1e-9).floor() as i64;
             // k·step rounded to 12 decimals, so 3 × 0.05 prints as 0.15, not 0.15000000000000002.
-            Ok((k0..=k1).map(|k| (k as f64 * step * 1e12).round() / 1e12).collect())
+            Ok((k0..=k1)
+                .map(|k| (k as f64 * step * 1e12).round() / 1e12)
+                .collect())
         }
     }
 }
