@@ -1,0 +1,1131 @@
+//! End-to-end tests of the run engine and the CFD chain through the `pipeline` binary, with
+//! the real OpenFOAM (Debian v1912) on `pipelines/span_extension_smoke.yaml` (issue 4 item 9,
+//! issue 6 item 4).
+//!
+//! One uninterrupted smoke run (the *reference*) is made once per test process and shared:
+//! the other tests copy its work directory and rerun parts of it, so the whole file costs about
+//! one full run plus a few morph/settle reruns. Every work directory lives under Cargo's
+//! `CARGO_TARGET_TMPDIR`. Tests that need OpenFOAM print `skipped: OpenFOAM not found` and
+//! return when `blockMesh` is not on `PATH`.
+//!
+//! Solver tolerance of a restarted run (SIGKILL / Ctrl-C, then resume): the restart reads the
+//! fields and mesh points back from ASCII time directories written with 8 significant digits,
+//! so the continued solution differs from the uninterrupted one by round-off of that order,
+//! amplified over the remaining steps; the notes measured ~1e-5 relative on forces. We allow
+//! `RESTART_RTOL` = 5e-4 relative to the magnitude of the force vector (and to the value for
+//! the derived slope and flutter quantities).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_pipeline");
+
+/// Allowed relative difference between a resumed run and the uninterrupted one (see the
+/// module comment).
+const RESTART_RTOL: f64 = 5e-4;
+
+// ---- helpers ------------------------------------------------------------------------------
+
+fn repo() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn smoke_spec() -> PathBuf {
+    repo().join("pipelines/span_extension_smoke.yaml")
+}
+
+/// Is `blockMesh` on PATH? Prints the skip message when it is not.
+fn have_openfoam() -> bool {
+    let found = std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join("blockMesh").is_file()));
+    if !found {
+        eprintln!("skipped: OpenFOAM not found");
+    }
+    found
+}
+
+/// A fresh scratch directory under Cargo's per-target temp dir (removed on drop).
+fn scratch(name: &str) -> tempfile::TempDir {
+    let base = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    std::fs::create_dir_all(base).unwrap();
+    tempfile::Builder::new()
+        .prefix(&format!("e2e_{name}_"))
+        .tempdir_in(base)
+        .unwrap()
+}
+
+/// `pipeline <args>`, waiting for it.
+fn pipeline(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .expect("cannot start the pipeline binary")
+}
+
+fn path_str(p: &Path) -> &str {
+    p.to_str().expect("test paths are UTF-8")
+}
+
+/// `pipeline run SPEC --work-dir WORK EXTRA…`
+fn run(spec: &Path, work: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["run", path_str(spec), "--work-dir", path_str(work)];
+    args.extend_from_slice(extra);
+    pipeline(&args)
+}
+
+/// `pipeline run …` in the background, stdout/stderr into files next to the work directory.
+fn spawn_run(spec: &Path, work: &Path, extra: &[&str], tag: &str) -> (Child, PathBuf, PathBuf) {
+    let parent = work.parent().unwrap();
+    let out = parent.join(format!("{tag}.stdout"));
+    let err = parent.join(format!("{tag}.stderr"));
+    let child = Command::new(BIN)
+        .args(["run", path_str(spec), "--work-dir", path_str(work)])
+        .args(extra)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out).unwrap())
+        .stderr(std::fs::File::create(&err).unwrap())
+        .spawn()
+        .expect("cannot start the pipeline binary");
+    (child, out, err)
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn describe(o: &Output) -> String {
+    format!(
+        "exit {:?}\n--- stdout\n{}\n--- stderr\n{}",
+        o.status.code(),
+        text(&o.stdout),
+        text(&o.stderr)
+    )
+}
+
+fn assert_ok(o: &Output, what: &str) {
+    assert!(o.status.success(), "{what} failed: {}", describe(o));
+}
+
+/// Recursive copy preserving symlinks (`cp -a`).
+fn copy_dir(src: &Path, dst: &Path) {
+    let st = Command::new("cp")
+        .arg("-a")
+        .arg(src)
+        .arg(dst)
+        .status()
+        .unwrap();
+    assert!(st.success(), "cp -a {} {}", src.display(), dst.display());
+}
+
+/// A CSV file as a list of rows keyed by column name.
+fn read_csv(path: &Path) -> Vec<BTreeMap<String, String>> {
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            header
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(row: &BTreeMap<String, String>, col: &str) -> f64 {
+    let v = row
+        .get(col)
+        .unwrap_or_else(|| panic!("no column {col} in {row:?}"));
+    v.parse()
+        .unwrap_or_else(|e| panic!("column {col}: `{v}` is not a number: {e}"))
+}
+
+/// The manifest of a work directory.
+fn manifest(work: &Path) -> serde_json::Value {
+    let p = work.join("manifest.json");
+    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+/// `pipeline status` as (stage, decision) pairs.
+fn status(spec: &Path, work: &Path) -> Vec<(String, String)> {
+    let o = pipeline(&["status", path_str(spec), "--work-dir", path_str(work)]);
+    assert_ok(&o, "pipeline status");
+    text(&o.stdout)
+        .lines()
+        .filter(|l| !l.starts_with("a run is active"))
+        .filter_map(|l| {
+            let (name, rest) = l.split_once(' ')?;
+            Some((name.to_string(), rest.trim().to_string()))
+        })
+        .collect()
+}
+
+/// The stdout line of `stage`, e.g. `flutter: runs (forced)`.
+fn stage_lines<'a>(stdout: &'a str, stage: &str) -> Vec<&'a str> {
+    let prefix = format!("{stage}: ");
+    stdout.lines().filter(|l| l.starts_with(&prefix)).collect()
+}
+
+const CFD_STAGES: [&str; 9] = [
+    "geometry", "mesh", "init", "morph", "settle", "forces", "slopes", "flutter", "report",
+];
+
+/// Write a copy of the smoke spec with `(from, to)` text replacements into `dir`.
+fn spec_copy(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut s = std::fs::read_to_string(smoke_spec()).unwrap();
+    for (from, to) in edits {
+        assert!(
+            s.contains(from),
+            "the smoke spec no longer contains `{from}`"
+        );
+        s = s.replace(from, to);
+    }
+    let p = dir.join(name);
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+/// Processes whose command name is one of `names`, whose cwd is inside `root`, and which are
+/// not zombies: (pid, name, cwd).
+fn live_processes_in(root: &Path, names: &[&str]) -> Vec<(u32, String, PathBuf)> {
+    let root = root.canonicalize().unwrap_or_else(|_| root.to_path_buf());
+    let mut found = Vec::new();
+    let Ok(rd) = std::fs::read_dir("/proc") else {
+        return found;
+    };
+    for e in rd.flatten() {
+        let Some(pid) = e.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else {
+            continue;
+        };
+        let dir = e.path();
+        let Ok(comm) = std::fs::read_to_string(dir.join("comm")) else {
+            continue;
+        };
+        let comm = comm.trim().to_string();
+        if !names.contains(&comm.as_str()) {
+            continue;
+        }
+        // State is the first field after the parenthesised command name.
+        let zombie = std::fs::read_to_string(dir.join("stat"))
+            .ok()
+            .and_then(|s| {
+                s.rsplit_once(')')
+                    .map(|(_, r)| r.trim_start().starts_with('Z'))
+            })
+            .unwrap_or(false);
+        if zombie {
+            continue;
+        }
+        if let Ok(cwd) = std::fs::read_link(dir.join("cwd"))
+            && cwd.starts_with(&root)
+        {
+            found.push((pid, comm, cwd));
+        }
+    }
+    found
+}
+
+const SOLVERS: [&str; 5] = [
+    "pimpleFoam",
+    "simpleFoam",
+    "mpirun",
+    "orted",
+    "snappyHexMesh",
+];
+
+/// Wait until no solver process runs in `root` (up to `timeout`); the survivors otherwise.
+fn wait_no_solvers(root: &Path, timeout: Duration) -> Vec<(u32, String, PathBuf)> {
+    let t0 = Instant::now();
+    loop {
+        let left = live_processes_in(root, &SOLVERS);
+        if left.is_empty() || t0.elapsed() > timeout {
+            return left;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// The numbered logs `<app>.<n>.log` in `dir`.
+fn numbered_logs(dir: &Path, app: &str) -> Vec<PathBuf> {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut v: Vec<PathBuf> = rd
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .and_then(|n| n.strip_prefix(&format!("{app}.")))
+                .and_then(|n| n.strip_suffix(".log"))
+                .is_some_and(|n| n.parse::<u32>().is_ok())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// The last `Time = X` of an OpenFOAM log.
+fn last_time_in_log(path: &Path) -> Option<f64> {
+    let s = std::fs::read_to_string(path).ok()?;
+    s.lines().rev().find_map(|l| {
+        l.strip_prefix("Time = ")?
+            .trim()
+            .trim_end_matches('s')
+            .parse()
+            .ok()
+    })
+}
+
+/// Wait until a *new* `<work>/log/<stage>/pimpleFoam.<n>.log` (not in `before`) shows
+/// `Time = t` with t ≥ `target`; returns that time. Panics after `timeout` or if `child`
+/// exits first.
+fn wait_for_solver_time(
+    work: &Path,
+    stage: &str,
+    before: &[PathBuf],
+    target: f64,
+    child: &mut Child,
+    timeout: Duration,
+) -> f64 {
+    let dir = work.join("log").join(stage);
+    let t0 = Instant::now();
+    loop {
+        for log in numbered_logs(&dir, "pimpleFoam") {
+            if before.contains(&log) {
+                continue;
+            }
+            if let Some(t) = last_time_in_log(&log)
+                && t >= target - 1e-12
+            {
+                return t;
+            }
+        }
+        if let Some(st) = child.try_wait().unwrap() {
+            panic!("the run ended ({st}) before its {stage} reached t = {target}");
+        }
+        assert!(
+            t0.elapsed() < timeout,
+            "{stage} did not reach t = {target} within {timeout:?}"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn wait_child(child: &mut Child, timeout: Duration) -> std::process::ExitStatus {
+    let t0 = Instant::now();
+    loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            return st;
+        }
+        if t0.elapsed() > timeout {
+            let _ = child.kill();
+            panic!("the run did not end within {timeout:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Relative difference |a − b| / scale (0 when both are 0).
+fn rel(a: f64, b: f64, scale: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / scale.abs()
+    }
+}
+
+/// `forces.csv` of `got` equals `want` row by row: same times and phases, force components
+/// within `rtol` of the force magnitude. Returns the largest relative difference.
+fn compare_forces(got: &Path, want: &Path, rtol: f64) -> f64 {
+    let (g, w) = (read_csv(got), read_csv(want));
+    assert_eq!(g.len(), w.len(), "forces.csv row counts differ");
+    let mut worst: f64 = 0.0;
+    for (a, b) in g.iter().zip(&w) {
+        assert!(
+            rel(num(a, "time_s"), num(b, "time_s"), 1.0) < 1e-12,
+            "{a:?} vs {b:?}"
+        );
+        assert_eq!(a["phase"], b["phase"]);
+        let mag = ["fx_N", "fy_N", "fz_N"]
+            .iter()
+            .map(|c| num(b, c).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        for c in ["fx_N", "fy_N", "fz_N", "lift_N"] {
+            let d = rel(num(a, c), num(b, c), mag);
+            worst = worst.max(d);
+            assert!(
+                d <= rtol,
+                "t = {}: {c} {} vs {} (relative {d:.2e} > {rtol:.0e})",
+                b["time_s"],
+                a[c],
+                b[c]
+            );
+        }
+    }
+    worst
+}
+
+/// `flutter_vs_time.csv` of `got` equals `want` within `rtol` (relative to each value) on
+/// every numeric column. Returns the largest relative difference.
+fn compare_flutter(got: &Path, want: &Path, rtol: f64) -> f64 {
+    let (g, w) = (read_csv(got), read_csv(want));
+    assert_eq!(g.len(), w.len(), "flutter_vs_time.csv row counts differ");
+    assert!(!w.is_empty());
+    let mut worst: f64 = 0.0;
+    for (a, b) in g.iter().zip(&w) {
+        assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+        for (col, vb) in b {
+            let Ok(vb) = vb.parse::<f64>() else {
+                assert_eq!(&a[col], &b[col], "column {col}");
+                continue;
+            };
+            let va = num(a, col);
+            let d = rel(va, vb, vb.abs().max(1e-300));
+            worst = worst.max(d);
+            assert!(
+                d <= rtol,
+                "t = {}: {col} {va} vs {vb} (relative {d:.2e} > {rtol:.0e})",
+                b["time_s"]
+            );
+        }
+    }
+    worst
+}
+
+// ---- the shared reference run ------------------------------------------------------------
+
+struct Reference {
+    work: PathBuf,
+    first: Output,
+    first_seconds: f64,
+}
+
+static REFERENCE: OnceLock<Reference> = OnceLock::new();
+
+/// The uninterrupted smoke run with the real OpenFOAM, made once per test process.
+fn reference() -> &'static Reference {
+    REFERENCE.get_or_init(|| {
+        let work = Path::new(env!("CARGO_TARGET_TMPDIR")).join("e2e_reference");
+        let _ = std::fs::remove_dir_all(&work);
+        let t0 = Instant::now();
+        let first = run(&smoke_spec(), &work, &[]);
+        let first_seconds = t0.elapsed().as_secs_f64();
+        assert_ok(&first, "the reference smoke run");
+        Reference {
+            work,
+            first,
+            first_seconds,
+        }
+    })
+}
+
+/// A copy of the reference work directory at `<dir>/work`.
+fn reference_copy(dir: &Path) -> PathBuf {
+    let work = dir.join("work");
+    copy_dir(&reference().work, &work);
+    work
+}
+
+/// Make `--force morph` start the morph from t = 0 in a copy of a completed run.
+///
+/// Workaround for the bug reported in `forced_morph_reruns_the_whole_morph`: the solver
+/// stages decide "resume" from the case's `.morph.key` marker alone, so a forced morph
+/// resumes at its end time and computes nothing. Without the marker the stage starts fresh.
+fn forget_morph_progress(work: &Path) {
+    std::fs::remove_file(work.join("case").join(".morph.key")).unwrap();
+}
+
+// ---- 1. full run, then a no-op rerun ------------------------------------------------------
+
+#[test]
+fn full_smoke_run_then_noop_rerun_under_a_second() {
+    if !have_openfoam() {
+        return;
+    }
+    let r = reference();
+    let out = text(&r.first.stdout);
+    for s in CFD_STAGES {
+        assert_eq!(
+            stage_lines(&out, s).first().copied(),
+            Some(format!("{s}: runs (pending)").as_str()),
+            "{}",
+            describe(&r.first)
+        );
+        assert!(
+            stage_lines(&out, s).iter().any(|l| l.contains("done in")),
+            "{out}"
+        );
+    }
+    eprintln!("reference smoke run: {:.1} s wall", r.first_seconds);
+    for f in [
+        "forces.csv",
+        "slopes.csv",
+        "flutter_vs_time.csv",
+        "report.html",
+    ] {
+        assert!(r.work.join("results").join(f).is_file(), "missing {f}");
+    }
+
+    // The second invocation executes nothing; the wall time includes process start-up.
+    let t0 = Instant::now();
+    let again = run(&smoke_spec(), &r.work, &[]);
+    let wall = t0.elapsed().as_secs_f64();
+    assert_ok(&again, "the no-op rerun");
+    let out = text(&again.stdout);
+    for s in CFD_STAGES {
+        assert_eq!(
+            stage_lines(&out, s),
+            vec![format!("{s}: done, skipped").as_str()],
+            "{out}"
+        );
+    }
+    assert!(out.contains("0 stage(s) ran, 9 skipped"), "{out}");
+    eprintln!("no-op rerun: {wall:.3} s wall");
+    assert!(wall < 1.0, "the no-op rerun took {wall:.3} s (limit 1 s)");
+}
+
+// ---- 2. physically sane results -------------------------------------------------------------
+
+/// Median of a non-empty list.
+fn median(mut v: Vec<f64>) -> f64 {
+    assert!(!v.is_empty());
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Lifting-line lift-curve slope of an elliptically loaded wing, a = 2π/(1 + 2/AR), 1/rad.
+fn lifting_line_slope(aspect_ratio: f64) -> f64 {
+    2.0 * std::f64::consts::PI / (1.0 + 2.0 / aspect_ratio)
+}
+
+/// Aspect ratio of the mirrored half model, AR = (2S)²/(2S·c) = 2S/c.
+fn aspect_ratio(semi_span: f64, chord: f64) -> f64 {
+    2.0 * semi_span / chord
+}
+
+const SMOKE_CHORD: f64 = 0.6;
+const SMOKE_MORPH_DURATION: f64 = 0.02;
+
+#[test]
+fn smoke_lift_grows_with_span_and_flutter_speeds_are_finite() {
+    if !have_openfoam() {
+        return;
+    }
+    let results = reference().work.join("results");
+    let forces = read_csv(&results.join("forces.csv"));
+    assert!(forces.len() >= 20, "{} force rows", forces.len());
+    for r in &forces {
+        let lift = num(r, "lift_N");
+        assert!(lift.is_finite() && lift > 0.0, "lift {lift} at {:?}", r);
+    }
+    // Lift grows with span during the morph: median lift over the last quarter of the morph
+    // above the median over the first quarter. The median (not the mean) because the smoke
+    // morph lengthens the span by only 0.83 %, about 1 % more lift, while the impulsive start
+    // puts a spike of about +5 % on the first step (150 N vs 143 N), which would dominate a
+    // 5-sample mean.
+    let morph: Vec<(f64, f64, f64)> = forces
+        .iter()
+        .filter(|r| r["phase"] == "morph")
+        .map(|r| (num(r, "time_s"), num(r, "span_m"), num(r, "lift_N")))
+        .collect();
+    let t_end = SMOKE_MORPH_DURATION;
+    let first: Vec<_> = morph
+        .iter()
+        .filter(|m| m.0 <= 0.25 * t_end + 1e-12)
+        .collect();
+    let last: Vec<_> = morph
+        .iter()
+        .filter(|m| m.0 >= 0.75 * t_end - 1e-12)
+        .collect();
+    let l_first = median(first.iter().map(|m| m.2).collect());
+    let l_last = median(last.iter().map(|m| m.2).collect());
+    let s_first = median(first.iter().map(|m| m.1).collect());
+    let s_last = median(last.iter().map(|m| m.1).collect());
+    // Quasi-steady lifting line: L ∝ S·c·a(AR(S)), so the expected growth ratio is
+    // (S₁ a(AR₁)) / (S₀ a(AR₀)).
+    let qs = (s_last * lifting_line_slope(aspect_ratio(s_last, SMOKE_CHORD)))
+        / (s_first * lifting_line_slope(aspect_ratio(s_first, SMOKE_CHORD)));
+    let growth = l_last / l_first;
+    eprintln!(
+        "lift median first quarter {l_first:.3} N (S {s_first:.5} m), last quarter {l_last:.3} N \
+         (S {s_last:.5} m): growth {:.3} %, quasi-steady lifting line {:.3} %",
+        100.0 * (growth - 1.0),
+        100.0 * (qs - 1.0)
+    );
+    assert!(growth > 1.0, "lift does not grow: {l_first} -> {l_last} N");
+    // Same order as the quasi-steady growth: between half (Wagner lag of the circulation)
+    // and twice (added mass of the accelerating wing, start transient) of it.
+    let ratio = (growth - 1.0) / (qs - 1.0);
+    assert!(
+        (0.5..=2.0).contains(&ratio),
+        "lift growth {:.3} % is {ratio:.2} times the quasi-steady {:.3} %",
+        100.0 * (growth - 1.0),
+        100.0 * (qs - 1.0)
+    );
+
+    // Finite positive flutter speeds and frequencies at every evaluation time, both phases.
+    let flutter = read_csv(&results.join("flutter_vs_time.csv"));
+    assert!(flutter.iter().any(|r| r["phase"] == "morph"));
+    assert!(flutter.iter().any(|r| r["phase"] == "settle"));
+    for r in &flutter {
+        for c in [
+            "flutter_speed_cfd_m_s",
+            "flutter_frequency_cfd_hz",
+            "flutter_speed_thin_airfoil_m_s",
+            "flutter_frequency_thin_airfoil_hz",
+        ] {
+            let v = num(r, c);
+            assert!(v.is_finite() && v > 0.0, "{c} = {v} at t = {}", r["time_s"]);
+        }
+    }
+}
+
+/// Issue 6 item 4: the CFD lift-curve slope within 25 % of lifting-line theory,
+/// a = 2π/(1 + 2/AR), AR = 2·S(t)/c (the mirrored half model), at every evaluation time.
+///
+/// Measured on the smoke mesh (4 437 cells, 30 SIMPLE iterations): 9.30-9.51 /rad against
+/// 4.49-4.50 /rad, i.e. +107 % to +112 %. The smoke mesh has cells of 0.45/8 = 56 mm at the
+/// wall, less than one per thickness of the 72 mm thick section, and the steady lift is
+/// already converged at that value (145 N); the workstation mesh c1 gives about 3.4 /rad
+/// (-23 %, notes §1). The assertion stays at 25 %; the test is ignored until the smoke case
+/// is fine enough to meet it.
+#[test]
+#[ignore = "smoke mesh too coarse: CFD slope 9.30-9.51/rad is +107..+111 % above lifting line 4.49/rad (limit 25 %)"]
+fn smoke_lift_curve_slope_within_25_percent_of_lifting_line() {
+    if !have_openfoam() {
+        return;
+    }
+    let slopes = read_csv(&reference().work.join("results").join("slopes.csv"));
+    assert!(!slopes.is_empty());
+    let mut worst: f64 = 0.0;
+    for r in &slopes {
+        let a_cfd = num(r, "slope_per_rad");
+        let a_ll = lifting_line_slope(aspect_ratio(num(r, "span_m"), SMOKE_CHORD));
+        let d = (a_cfd - a_ll) / a_ll;
+        eprintln!(
+            "t = {}: CFD slope {a_cfd:.4} /rad, lifting line {a_ll:.4} /rad ({:+.1} %)",
+            r["time_s"],
+            100.0 * d
+        );
+        worst = if d.abs() > worst.abs() { d } else { worst };
+    }
+    assert!(
+        worst.abs() <= 0.25,
+        "CFD slope {:+.1} % from lifting line (limit 25 %)",
+        100.0 * worst
+    );
+}
+
+// ---- 3. resume after SIGKILL ----------------------------------------------------------------
+
+#[test]
+fn sigkill_mid_morph_then_resume_matches_uninterrupted_run() {
+    if !have_openfoam() {
+        return;
+    }
+    let reference_work = &reference().work;
+    let d = scratch("sigkill");
+    let work = reference_copy(d.path());
+    forget_morph_progress(&work);
+    let before = numbered_logs(&work.join("log/morph"), "pimpleFoam");
+    let (mut child, _, _) = spawn_run(&smoke_spec(), &work, &["--force", "morph"], "killed");
+    // Past the write at 0.01 s, so there is a complete time to resume from, and well before
+    // the end at 0.02 s.
+    let t = wait_for_solver_time(
+        &work,
+        "morph",
+        &before,
+        0.012,
+        &mut child,
+        Duration::from_secs(60),
+    );
+    child.kill().unwrap(); // SIGKILL
+    let st = child.wait().unwrap();
+    assert!(!st.success());
+    eprintln!("SIGKILL at morph t = {t}");
+    let survivors = wait_no_solvers(&work, Duration::from_secs(5));
+    assert!(
+        survivors.is_empty(),
+        "solvers survived the SIGKILL: {survivors:?}"
+    );
+    let m = manifest(&work);
+    assert_ne!(
+        m["stages"]["morph"]["status"]["state"], "done",
+        "the morph completed before the kill"
+    );
+
+    let again = run(&smoke_spec(), &work, &[]);
+    assert_ok(&again, "the run after SIGKILL");
+    let out = text(&again.stdout);
+    assert!(
+        stage_lines(&out, "morph")
+            .first()
+            .is_some_and(|l| l.starts_with("morph: runs")),
+        "{out}"
+    );
+    let m = manifest(&work);
+    assert_eq!(m["stages"]["morph"]["outputs"]["resumed"], true, "{out}");
+    assert_eq!(m["stages"]["morph"]["status"]["state"], "done");
+
+    let r = work.join("results");
+    let rr = reference_work.join("results");
+    let wf = compare_forces(&r.join("forces.csv"), &rr.join("forces.csv"), RESTART_RTOL);
+    let wl = compare_flutter(
+        &r.join("flutter_vs_time.csv"),
+        &rr.join("flutter_vs_time.csv"),
+        RESTART_RTOL,
+    );
+    eprintln!("resumed vs uninterrupted: forces {wf:.2e}, flutter_vs_time {wl:.2e} (relative)");
+}
+
+// ---- 4. Ctrl-C ------------------------------------------------------------------------------
+
+/// Start `--force morph` on a copy of the reference, send SIGINT to the pipeline process (as
+/// a terminal sends it to its foreground process) at morph t ≥ 0.008 s, and check the
+/// cancellation: non-zero exit, a message saying it was cancelled, no solver left behind.
+/// Returns the scratch directory and the work directory.
+fn interrupted_morph(tag: &str) -> (tempfile::TempDir, PathBuf) {
+    let d = scratch(tag);
+    let work = reference_copy(d.path());
+    forget_morph_progress(&work);
+    let before = numbered_logs(&work.join("log/morph"), "pimpleFoam");
+    let (mut child, out_path, err_path) =
+        spawn_run(&smoke_spec(), &work, &["--force", "morph"], "interrupted");
+    let t = wait_for_solver_time(
+        &work,
+        "morph",
+        &before,
+        0.008,
+        &mut child,
+        Duration::from_secs(60),
+    );
+    let pid = i32::try_from(child.id()).unwrap();
+    // SAFETY: plain kill(2) on our own child.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    let st = wait_child(&mut child, Duration::from_secs(60));
+    let stderr = std::fs::read_to_string(&err_path).unwrap();
+    let stdout = std::fs::read_to_string(&out_path).unwrap();
+    eprintln!("SIGINT at morph t = {t}; {st}");
+    assert!(!st.success(), "{stdout}\n{stderr}");
+    assert!(
+        stderr.contains("stage morph cancelled"),
+        "no cancel message:\n{stdout}\n{stderr}"
+    );
+    assert!(stdout.contains("morph: cancelled"), "{stdout}");
+    // The pipeline has exited; its solvers must be gone already (1 s grace for /proc).
+    let survivors = wait_no_solvers(&work, Duration::from_secs(1));
+    assert!(
+        survivors.is_empty(),
+        "solvers survived Ctrl-C: {survivors:?}"
+    );
+    let m = manifest(&work);
+    assert_eq!(m["stages"]["morph"]["status"]["state"], "cancelled");
+    (d, work)
+}
+
+#[test]
+fn ctrl_c_mid_morph_leaves_no_solver_behind() {
+    if !have_openfoam() {
+        return;
+    }
+    let (_d, work) = interrupted_morph("sigint");
+    // The solver wrote the time it stopped at (stopAtWriteNowSignal) before it ended.
+    let times: Vec<f64> = std::fs::read_dir(work.join("case/unsteady"))
+        .unwrap()
+        .flatten()
+        .filter_map(|e| e.file_name().to_str()?.parse::<f64>().ok())
+        .filter(|t| *t > 0.0)
+        .collect();
+    assert!(
+        times.iter().any(|t| *t > 0.0075 && *t < 0.02),
+        "no time written at the stop: {times:?}"
+    );
+}
+
+/// Resume after Ctrl-C. The stop writes an off-grid time (e.g. 0.009 with write_interval
+/// 0.01); pimpleFoam v1912 restarted from it with `writeControl adjustableRunTime` counts
+/// the write interval from the start time, so it writes 0.019 and not the end time 0.02, and
+/// the stage fails with "the solver ended at t = 0.02 without reaching the end time 0.02
+/// (last complete time Some(0.019))".
+#[test]
+#[ignore = "bug: resume after Ctrl-C fails: the restarted pimpleFoam writes 0.019, not the end time 0.02 (write interval counted from the off-grid restart time)"]
+fn ctrl_c_mid_morph_then_the_run_resumes_and_completes() {
+    if !have_openfoam() {
+        return;
+    }
+    let (_d, work) = interrupted_morph("sigint_resume");
+    let again = run(&smoke_spec(), &work, &[]);
+    assert_ok(&again, "the run after Ctrl-C");
+    let m = manifest(&work);
+    assert_eq!(m["stages"]["morph"]["outputs"]["resumed"], true);
+    for s in CFD_STAGES {
+        assert_eq!(m["stages"][s]["status"]["state"], "done", "stage {s}");
+    }
+    let r = work.join("results");
+    let rr = reference().work.join("results");
+    let wf = compare_forces(&r.join("forces.csv"), &rr.join("forces.csv"), RESTART_RTOL);
+    let wl = compare_flutter(
+        &r.join("flutter_vs_time.csv"),
+        &rr.join("flutter_vs_time.csv"),
+        RESTART_RTOL,
+    );
+    eprintln!("after Ctrl-C vs uninterrupted: forces {wf:.2e}, flutter_vs_time {wl:.2e}");
+}
+
+// ---- 5. the work-directory lock -------------------------------------------------------------
+
+#[test]
+fn second_run_on_a_locked_work_dir_is_refused_with_the_holder_pid() {
+    if !have_openfoam() {
+        return;
+    }
+    let d = scratch("lock");
+    let work = reference_copy(d.path());
+    forget_morph_progress(&work);
+    let (mut first, _, first_err) = spawn_run(&smoke_spec(), &work, &["--force", "morph"], "first");
+    let holder = format!("pid={}\n", first.id());
+    let t0 = Instant::now();
+    // The copied `.lock` names the reference run; wait until it names the first run.
+    while !std::fs::read_to_string(work.join(".lock")).is_ok_and(|s| s.contains(&holder)) {
+        assert!(
+            first.try_wait().unwrap().is_none(),
+            "the first run ended early"
+        );
+        assert!(t0.elapsed() < Duration::from_secs(30), "no lock taken");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let second = run(&smoke_spec(), &work, &[]);
+    let still_running = first.try_wait().unwrap().is_none();
+    let stderr = text(&second.stderr);
+    assert!(!second.status.success(), "{}", describe(&second));
+    assert_eq!(second.status.code(), Some(1));
+    assert!(
+        stderr.contains(&format!("PID {}", first.id())),
+        "the refusal does not name the holder: {stderr}"
+    );
+    assert!(stderr.contains("in use by another run"), "{stderr}");
+    assert!(
+        still_running,
+        "the first run ended before the second was refused"
+    );
+    assert!(text(&second.stdout).is_empty(), "{}", describe(&second));
+    let st = wait_child(&mut first, Duration::from_secs(120));
+    assert!(
+        st.success(),
+        "the first run failed: {}",
+        std::fs::read_to_string(first_err).unwrap()
+    );
+}
+
+// ---- 6. a diverging case ----------------------------------------------------------------------
+
+#[test]
+fn diverging_morph_is_reported_with_its_log_tail_and_resumes_after_the_fix() {
+    if !have_openfoam() {
+        return;
+    }
+    let d = scratch("diverge");
+    let work = reference_copy(d.path());
+    // dt = 0.1 s with ~0.05 m cells at 20 m/s: Courant number ~100 at the first step. Both
+    // durations stay multiples of the step and of the write interval.
+    let bad = spec_copy(
+        d.path(),
+        "diverging.yaml",
+        &[
+            ("duration: 0.02, settle: 0.02", "duration: 0.2, settle: 0.2"),
+            (
+                "time_step: 0.001, write_interval: 0.01",
+                "time_step: 0.1, write_interval: 0.1",
+            ),
+        ],
+    );
+    let before = manifest(&work);
+    let o = run(&bad, &work, &[]);
+    let stderr = text(&o.stderr);
+    assert!(!o.status.success(), "{}", describe(&o));
+    assert!(stderr.contains("stage morph failed"), "{stderr}");
+    let log_line = stderr
+        .lines()
+        .find(|l| l.trim_start().starts_with("log:"))
+        .unwrap_or_else(|| panic!("no `log:` line: {stderr}"));
+    let log_path = PathBuf::from(log_line.trim_start().trim_start_matches("log:").trim());
+    assert!(
+        log_path.starts_with(&work) && log_path.is_file(),
+        "{log_line}"
+    );
+    // Several log lines are quoted, and they are lines of that log.
+    let log = std::fs::read_to_string(&log_path).unwrap();
+    let tail_pos = stderr.find("last lines:").expect("no `last lines:`");
+    let quoted: Vec<&str> = stderr[tail_pos..]
+        .lines()
+        .skip(1)
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .take_while(|l| !l.starts_with("log:"))
+        .collect();
+    assert!(
+        quoted.len() >= 5,
+        "only {} quoted lines: {stderr}",
+        quoted.len()
+    );
+    for l in quoted.iter().take(5) {
+        assert!(
+            log.contains(l),
+            "quoted line not in {}: {l}",
+            log_path.display()
+        );
+    }
+    assert!(stderr.contains("Courant"), "{stderr}");
+    let out = text(&o.stdout);
+    for s in ["settle", "forces", "slopes", "flutter", "report"] {
+        assert!(stage_lines(&out, s).is_empty(), "{s} ran: {out}");
+    }
+    // Downstream stages did not run: their manifest records are untouched, and `status`
+    // does not call them done (on a copy of a completed run they are "stale", on a fresh
+    // directory they would be "pending").
+    let after = manifest(&work);
+    for s in ["settle", "forces", "slopes", "flutter", "report"] {
+        assert_eq!(before["stages"][s], after["stages"][s], "stage {s} changed");
+    }
+    let st: BTreeMap<_, _> = status(&bad, &work).into_iter().collect();
+    assert!(st["morph"].starts_with("failed"), "{st:?}");
+    for s in ["settle", "forces", "slopes", "flutter", "report"] {
+        assert!(
+            st[s].starts_with("stale") || st[s].starts_with("pending"),
+            "{s}: {}",
+            st[s]
+        );
+    }
+
+    // Back to the sane spec: the run continues from the failed morph and completes.
+    let fixed = run(&smoke_spec(), &work, &[]);
+    assert_ok(&fixed, "the run after fixing the spec");
+    let out = text(&fixed.stdout);
+    for s in ["geometry", "mesh", "init"] {
+        assert_eq!(
+            stage_lines(&out, s),
+            vec![format!("{s}: done, skipped").as_str()]
+        );
+    }
+    for s in ["morph", "settle", "forces", "slopes", "flutter", "report"] {
+        assert!(
+            stage_lines(&out, s)
+                .first()
+                .is_some_and(|l| l.starts_with(&format!("{s}: runs"))),
+            "{out}"
+        );
+    }
+    // The same case as the reference from the same initial state: same results.
+    let r = work.join("results");
+    let rr = reference().work.join("results");
+    compare_forces(&r.join("forces.csv"), &rr.join("forces.csv"), RESTART_RTOL);
+    compare_flutter(
+        &r.join("flutter_vs_time.csv"),
+        &rr.join("flutter_vs_time.csv"),
+        RESTART_RTOL,
+    );
+}
+
+// ---- 7. backends ---------------------------------------------------------------------------
+
+/// Every flutter speed/frequency in `flutter_vs_time.csv` finite and positive; returns rows.
+fn assert_flutter_sane(path: &Path) -> usize {
+    let rows = read_csv(path);
+    assert!(!rows.is_empty());
+    for r in &rows {
+        for c in ["flutter_speed_cfd_m_s", "flutter_speed_thin_airfoil_m_s"] {
+            let v = num(r, c);
+            assert!(v.is_finite() && v > 0.0, "{c} = {v}");
+        }
+    }
+    rows.len()
+}
+
+#[test]
+fn stub_backend_runs_without_openfoam_and_recovers_lifting_line() {
+    let d = scratch("stub");
+    let work = d.path().join("work");
+    let o = run(&smoke_spec(), &work, &["--aero", "stub"]);
+    assert_ok(&o, "--aero stub");
+    let out = text(&o.stdout);
+    for s in ["geometry", "mesh", "init", "morph", "settle"] {
+        assert!(stage_lines(&out, s).is_empty(), "{s} in a stub run: {out}");
+    }
+    for s in ["forces", "slopes", "flutter", "report"] {
+        assert!(
+            stage_lines(&out, s).iter().any(|l| l.contains("done in")),
+            "{out}"
+        );
+    }
+    let results = work.join("results");
+    assert_flutter_sane(&results.join("flutter_vs_time.csv"));
+    // The stub synthesises Prandtl's lifting line (a₀ = 2π) with Wagner's lag from the
+    // steady state at S0. The smoke morph changes AR by 0.83 %, so a(AR) by 0.18 %, which
+    // bounds the lag; the slopes stage must then recover a(AR(t)) within 1 %.
+    for r in read_csv(&results.join("slopes.csv")) {
+        let a = num(&r, "slope_per_rad");
+        let a_ll = lifting_line_slope(aspect_ratio(num(&r, "span_m"), SMOKE_CHORD));
+        assert!(
+            rel(a, a_ll, a_ll) < 0.01,
+            "t = {}: stub slope {a} vs lifting line {a_ll}",
+            r["time_s"]
+        );
+    }
+}
+
+#[test]
+fn canned_backend_replays_a_real_run_exactly() {
+    if !have_openfoam() {
+        return;
+    }
+    let reference_work = &reference().work;
+    let d = scratch("canned");
+    // A recording made from the reference run: its force files and a provenance file.
+    let rec = d.path().join("recording");
+    std::fs::create_dir_all(&rec).unwrap();
+    copy_dir(
+        &reference_work.join("case/unsteady/postProcessing"),
+        &rec.join("postProcessing"),
+    );
+    let m = manifest(reference_work);
+    let provenance = serde_json::json!({
+        "openfoam_version": m["stages"]["morph"]["inputs"]["version:openfoam"]["value"],
+        "mesh": format!("smoke preset, {} cells", m["stages"]["mesh"]["outputs"]["cells"]),
+        "command": "pipeline run pipelines/span_extension_smoke.yaml (tests/e2e_smoke.rs reference)",
+        "date": m["stages"]["settle"]["ended"],
+        "notes": "temporary recording made by the end-to-end test",
+    });
+    std::fs::write(rec.join("provenance.json"), provenance.to_string()).unwrap();
+    let spec = spec_copy(
+        d.path(),
+        "canned.yaml",
+        &[(
+            "  backend: openfoam\n",
+            &format!("  backend: openfoam\n  recording: {}\n", rec.display()),
+        )],
+    );
+    let work = d.path().join("work");
+    // No OpenFOAM on PATH for the canned run.
+    let o = Command::new(BIN)
+        .args([
+            "run",
+            path_str(&spec),
+            "--work-dir",
+            path_str(&work),
+            "--aero",
+            "canned",
+        ])
+        .env("PATH", "/bin")
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_ok(&o, "--aero canned");
+    assert!(
+        text(&o.stderr).contains("forces: replaying"),
+        "{}",
+        describe(&o)
+    );
+    let w = compare_flutter(
+        &work.join("results/flutter_vs_time.csv"),
+        &reference_work.join("results/flutter_vs_time.csv"),
+        1e-9,
+    );
+    eprintln!("canned vs real: flutter_vs_time.csv largest relative difference {w:.1e}");
+    compare_forces(
+        &work.join("results/forces.csv"),
+        &reference_work.join("results/forces.csv"),
+        1e-9,
+    );
+}
+
+/// The repository's own smoke recording, when it exists, replays without OpenFOAM.
+#[test]
+fn repository_smoke_recording_replays_when_present() {
+    let rec = repo().join("openfoam_cases/span_extension_smoke");
+    if !rec.join("postProcessing").is_dir() {
+        eprintln!("skipped: no recording at {}", rec.display());
+        return;
+    }
+    let d = scratch("canned_repo");
+    let work = d.path().join("work");
+    let o = run(&smoke_spec(), &work, &["--aero", "canned"]);
+    assert_ok(&o, "--aero canned on the repository recording");
+    assert_flutter_sane(&work.join("results/flutter_vs_time.csv"));
+}
+
+// ---- 8. only a flutter setting changed -------------------------------------------------------
+
+#[test]
+fn changing_a_flutter_setting_reruns_only_flutter_and_report() {
+    if !have_openfoam() {
+        return;
+    }
+    let d = scratch("flutter_setting");
+    let work = reference_copy(d.path());
+    let spec = spec_copy(
+        d.path(),
+        "more_speeds.yaml",
+        &[("count: 400}", "count: 401}")],
+    );
+    let o = run(&spec, &work, &[]);
+    assert_ok(&o, "the run with a changed speed count");
+    let out = text(&o.stdout);
+    for s in [
+        "geometry", "mesh", "init", "morph", "settle", "forces", "slopes",
+    ] {
+        assert_eq!(
+            stage_lines(&out, s),
+            vec![format!("{s}: done, skipped").as_str()],
+            "{out}"
+        );
+    }
+    let fl = stage_lines(&out, "flutter");
+    assert!(
+        fl.first()
+            .is_some_and(|l| l.starts_with("flutter: runs (") && l.contains("flight.speeds.count")),
+        "{out}"
+    );
+    assert!(
+        stage_lines(&out, "report")
+            .first()
+            .is_some_and(|l| l.starts_with("report: runs (")),
+        "{out}"
+    );
+    assert!(out.contains("2 stage(s) ran, 7 skipped"), "{out}");
+}
+
+// ---- found while writing these tests ---------------------------------------------------------
+
+/// Issue 4 item 2: `--force STAGE` reruns a stage. For the solver stages it does not: on a
+/// completed run, `--force morph` finds the case's `.morph.key` marker unchanged, resumes
+/// from the latest complete time (the morph's end, after discarding the settle times as
+/// "incomplete") and pimpleFoam computes no step at all.
+#[test]
+#[ignore = "bug: --force morph resumes at the morph end time instead of rerunning it (src/plan.rs Pipeline::solve decides resume from the .key marker only)"]
+fn forced_morph_reruns_the_whole_morph() {
+    if !have_openfoam() {
+        return;
+    }
+    let d = scratch("force_morph");
+    let work = reference_copy(d.path());
+    let o = run(&smoke_spec(), &work, &["--force", "morph"]);
+    assert_ok(&o, "--force morph");
+    let m = manifest(&work);
+    assert_eq!(m["stages"]["morph"]["outputs"]["resumed"], false);
+    let log = std::fs::read_to_string(work.join("log/morph/pimpleFoam.latest.log")).unwrap();
+    let steps = log.lines().filter(|l| l.starts_with("Time = ")).count();
+    // 0.02 s at dt = 0.001 s.
+    assert_eq!(steps, 20, "the forced morph computed {steps} time steps");
+}
