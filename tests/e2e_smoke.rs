@@ -806,9 +806,19 @@ fn second_run_on_a_locked_work_dir_is_refused_with_the_holder_pid() {
         assert!(t0.elapsed() < Duration::from_secs(30), "no lock taken");
         std::thread::sleep(Duration::from_millis(5));
     }
+    let lock_text = std::fs::read_to_string(work.join(".lock")).unwrap();
     let second = run(&smoke_spec(), &work, &[]);
     let still_running = first.try_wait().unwrap().is_none();
     let stderr = text(&second.stderr);
+    // The message names the holder's start time too (issue 4 item 4).
+    let started = lock_text
+        .lines()
+        .find_map(|l| l.strip_prefix("started="))
+        .expect("no started= in the lock file");
+    assert!(
+        stderr.contains(started),
+        "no start time {started}: {stderr}"
+    );
     assert!(!second.status.success(), "{}", describe(&second));
     assert_eq!(second.status.code(), Some(1));
     assert!(
@@ -1128,4 +1138,28 @@ fn forced_morph_reruns_the_whole_morph() {
     let steps = log.lines().filter(|l| l.starts_with("Time = ")).count();
     // 0.02 s at dt = 0.001 s.
     assert_eq!(steps, 20, "the forced morph computed {steps} time steps");
+}
+
+/// A work directory is self-contained: moved elsewhere, it still runs. It is not: the
+/// `forces` stage records the absolute path of the case it read (`outputs.case` in
+/// manifest.json) and `slopes` reads the force files from that path (src/plan.rs
+/// `Pipeline::slopes` via `upstream_path`), so a moved or copied run fails, or silently
+/// reads the original's files while the original still exists.
+#[test]
+#[ignore = "bug: a moved work dir fails at slopes: it reads the forces case from the absolute path recorded in manifest.json"]
+fn a_moved_work_dir_still_runs() {
+    if !have_openfoam() {
+        return;
+    }
+    let d = scratch("moved");
+    let first = reference_copy(d.path());
+    // Rerun `forces` here so that its record names this directory, not the reference.
+    assert_ok(
+        &run(&smoke_spec(), &first, &["--force", "forces"]),
+        "--force forces",
+    );
+    let moved = d.path().join("moved");
+    std::fs::rename(&first, &moved).unwrap();
+    let o = run(&smoke_spec(), &moved, &["--force", "slopes"]);
+    assert_ok(&o, "--force slopes in a moved work directory");
 }
