@@ -1027,7 +1027,9 @@ fn canned_backend_replays_a_real_run_exactly() {
         )],
     );
     let work = d.path().join("work");
-    // No OpenFOAM on PATH for the canned run.
+    // No OpenFOAM on PATH for the canned run (an empty directory: /bin is /usr/bin here).
+    let empty = d.path().join("empty_path");
+    std::fs::create_dir_all(&empty).unwrap();
     let o = Command::new(BIN)
         .args([
             "run",
@@ -1037,7 +1039,7 @@ fn canned_backend_replays_a_real_run_exactly() {
             "--aero",
             "canned",
         ])
-        .env("PATH", "/bin")
+        .env("PATH", &empty)
         .stdin(Stdio::null())
         .output()
         .unwrap();
