@@ -565,8 +565,10 @@ fn smoke_lift_grows_with_span_and_flutter_speeds_are_finite() {
         100.0 * (qs - 1.0)
     );
     assert!(growth > 1.0, "lift does not grow: {l_first} -> {l_last} N");
-    // Same order as the quasi-steady growth: between half (Wagner lag of the circulation)
-    // and twice (added mass of the accelerating wing, start transient) of it.
+    // Same order as the quasi-steady growth. At least half of it: by Duhamel superposition
+    // the lagged lift increment is ∫ φ dC_qs with Wagner's φ(s) ≥ φ(0) = 1/2. At most twice
+    // it (a loose bound: added mass of the accelerating wing and the start transient).
+    // Measured: 1.22 on the smoke mesh, 0.66 with `surface_level: 4`.
     let ratio = (growth - 1.0) / (qs - 1.0);
     assert!(
         (0.5..=2.0).contains(&ratio),
