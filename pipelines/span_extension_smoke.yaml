@@ -1,4 +1,4 @@
-# CI smoke version of span_extension.yaml: a mesh of a few thousand cells, 30 SIMPLE
+# CI smoke version of span_extension.yaml: a mesh of about 13k cells, 30 SIMPLE
 # iterations, 20 morph steps (the same tip speed, 0.625 m/s, over 0.02 s) and 20 settle steps.
 # The whole OpenFOAM chain runs in well under a minute on 2 cores.
 name: span_extension_smoke
@@ -26,6 +26,6 @@ cfd:
   wing: {naca: "0012", chord: 0.6, semi_span: 1.5, alpha_deg: 4.0, chord_panels: 30, span_panels: 10}
   morph: {final_semi_span: 1.5125, duration: 0.02, settle: 0.02}
   flow: {speed: 20.0, density: 1.225, viscosity: 1.5e-5}
-  mesh: {preset: smoke}
+  mesh: {preset: smoke, surface_level: 4}   # level 4 resolves the 72 mm thick section
   solver: {init_iterations: 30, time_step: 0.001, write_interval: 0.01}
   slopes: {window: 0.004, evaluate_every: 0.005}

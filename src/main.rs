@@ -74,6 +74,12 @@ enum AeroBackendArg {
 }
 
 fn main() -> ExitCode {
+    // Die quietly on a closed pipe (`pipeline status … | head`), like other Unix tools,
+    // instead of panicking in println!.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -26,7 +26,7 @@ use crate::slopes::{self, EvalTimes, SlopeConfig};
 use crate::spec::{AeroBackend, CfdSpec, MeshPreset, Spec};
 use crate::stages::fingerprint::{canonical_json, sha256_hex};
 use crate::stages::{
-    Engine, EngineError, FnStage, Outputs, RunReport, Stage, StageContext, StageError,
+    Decision, Engine, EngineError, FnStage, Outputs, RunReport, Stage, StageContext, StageError,
     StatusReport, Versions,
 };
 
@@ -139,10 +139,12 @@ impl<'a> Pipeline<'a> {
             return vec![
                 FnStage::new("flutter", &[], flutter_inputs, move |ctx| {
                     self.flutter_analytical(ctx)
-                }),
+                })
+                .with_check(files_exist),
                 FnStage::new("report", &["flutter"], json!({}), move |ctx| {
                     self.report_analytical(ctx)
-                }),
+                })
+                .with_check(files_exist),
             ];
         };
         let backend = self.backend.unwrap_or(cfd.backend);
@@ -242,6 +244,9 @@ impl<'a> Pipeline<'a> {
             move |ctx| self.report_cfd(ctx),
         ));
         stages
+            .into_iter()
+            .map(|s| s.with_check(files_exist))
+            .collect()
     }
 
     fn engine<'s>(
@@ -272,6 +277,19 @@ impl<'a> Pipeline<'a> {
 
     fn results_dir(&self) -> PathBuf {
         self.work.join("results")
+    }
+
+    /// A path inside the work directory as recorded in the manifest: relative to the work
+    /// directory, so a moved or copied work directory stays consistent.
+    fn relative(&self, p: &Path) -> PathBuf {
+        p.strip_prefix(&self.work)
+            .map_or_else(|_| p.to_path_buf(), Path::to_path_buf)
+    }
+
+    /// The `files` entry of a stage's outputs: what must still exist for the stage to count
+    /// as done (checked by [`files_exist`]).
+    fn files(&self, paths: &[&PathBuf]) -> Value {
+        json!(paths.iter().map(|p| self.relative(p)).collect::<Vec<_>>())
     }
 
     fn cfd(&self) -> &CfdSpec {
@@ -311,7 +329,7 @@ impl<'a> Pipeline<'a> {
         let rows = analysis::summary_rows(&results);
         Ok(json!({
             "solve_seconds": seconds,
-            "summary_csv": written.summary_csv, "vg_csv": written.vg_csv, "summary_json": written.summary_json,
+            "files": self.files(&[&written.summary_csv, &written.vg_csv, &written.summary_json]),
             "baseline": rows.iter().filter(|r| r.p == rows[0].p).map(|r| json!({"variant": r.variant, "flutter_speed_m_s": r.flutter_speed_m_s})).collect::<Vec<_>>(),
         }))
     }
@@ -321,7 +339,7 @@ impl<'a> Pipeline<'a> {
         let summary: Vec<crate::report::SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
         let vg: Vec<crate::report::VgRow> = read_csv(&dir.join("vg.csv"))?;
         let path = analysis::write_report(&dir, self.spec, &summary, &vg).map_err(failed)?;
-        Ok(json!({ "report": path }))
+        Ok(json!({ "files": self.files(&[&path]) }))
     }
 
     // ---- OpenFOAM stages ----------------------------------------------------------------
@@ -340,7 +358,7 @@ impl<'a> Pipeline<'a> {
             }
         })?;
         Ok(
-            json!({ "stl": path, "triangles": surface.triangle_count(), "planform_area_m2": g.planform_area() }),
+            json!({ "files": self.files(&[&path]), "triangles": surface.triangle_count(), "planform_area_m2": g.planform_area() }),
         )
     }
 
@@ -361,7 +379,9 @@ impl<'a> Pipeline<'a> {
                 cells = Some(foamcase::check_mesh_log(&log).map_err(failed)?);
             }
         }
-        Ok(json!({ "cells": cells, "case": case.layout.steady }))
+        Ok(
+            json!({ "cells": cells, "files": self.files(&[&case.layout.steady.join("constant/polyMesh/faces")]) }),
+        )
     }
 
     /// init, morph or settle: fresh start or resume from the latest complete time.
@@ -385,14 +405,26 @@ impl<'a> Pipeline<'a> {
             ),
             FoamStage::Mesh => unreachable!("the mesh stage has its own runner"),
         };
+        // Resume only work that was interrupted (killed, cancelled, failed) with the very same
+        // case parameters; a forced, stale or new stage starts afresh.
         let marker = l.root.join(format!(".{}.key", ctx.name));
         let key = key_of(&json!({ "stage": ctx.name, "params": case.params }));
-        let resuming = std::fs::read_to_string(&marker).is_ok_and(|k| k.trim() == key);
+        let interrupted = matches!(
+            ctx.decision,
+            Decision::Interrupted | Decision::Cancelled | Decision::Failed(_)
+        );
+        let resuming =
+            interrupted && std::fs::read_to_string(&marker).is_ok_and(|k| k.trim() == key);
         if resuming {
-            let dropped = foamcase::discard_incomplete_times(dir, fields, start).map_err(failed)?;
+            let grid = match stage {
+                FoamStage::Init => f64::from(cfd.solver.init_iterations),
+                _ => cfd.solver.write_interval,
+            };
+            let (from, dropped) =
+                foamcase::rewind_to_write_grid(dir, fields, start, grid).map_err(failed)?;
             for d in dropped {
                 eprintln!(
-                    "{}: discarded incomplete time directory {}",
+                    "{}: discarded {} (restarting from t = {from})",
                     ctx.name,
                     d.display()
                 );
@@ -445,7 +477,16 @@ impl<'a> Pipeline<'a> {
                 )));
             }
         }
-        Ok(json!({ "case": dir, "end_time": reached, "resumed": resuming }))
+        let last = reached.and_then(|t| {
+            foamcase::time_dirs(dir)
+                .ok()?
+                .into_iter()
+                .find(|(x, _)| *x == t)
+        });
+        let files: Vec<PathBuf> = last.map(|(_, n)| dir.join(n)).into_iter().collect();
+        Ok(
+            json!({ "end_time": reached, "resumed": resuming, "files": self.files(&files.iter().collect::<Vec<_>>()) }),
+        )
     }
 
     /// A supervised job for one OpenFOAM command, in the caller's environment plus what the
@@ -510,7 +551,7 @@ impl<'a> Pipeline<'a> {
             eprintln!("forces: warning: {w}");
         }
         Ok(json!({
-            "case": dir, "rows": history.len(), "segments": history.segments.len(),
+            "case": self.relative(&dir), "rows": history.len(), "segments": history.segments.len(),
             "first_time": history.time.first(), "last_time": history.time.last(), "warnings": warnings,
         }))
     }
@@ -535,14 +576,14 @@ impl<'a> Pipeline<'a> {
     }
 
     fn slopes(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
-        let dir = upstream_path(ctx, "forces", "case")?;
+        let dir = self.work.join(upstream_path(ctx, "forces", "case")?);
         let history = forces::read_case(&dir, &ForceQuery::default()).map_err(failed)?;
         let derived = slopes::derive(&history, &self.slope_config(), None).map_err(failed)?;
         let results = self.results_dir();
         slopes::write_forces_csv(&results.join("forces.csv"), &derived.forces).map_err(failed)?;
         slopes::write_slopes_csv(&results.join("slopes.csv"), &derived.slopes).map_err(failed)?;
         Ok(
-            json!({ "forces_csv": results.join("forces.csv"), "slopes_csv": results.join("slopes.csv"),
+            json!({ "files": self.files(&[&results.join("forces.csv"), &results.join("slopes.csv")]),
                    "evaluations": derived.slopes.len() }),
         )
     }
@@ -563,7 +604,7 @@ impl<'a> Pipeline<'a> {
         .map_err(failed)?;
         let path = results.join("flutter_vs_time.csv");
         crate::report::write_csv(&path, &rows).map_err(failed)?;
-        Ok(json!({ "flutter_vs_time_csv": path, "rows": rows.len() }))
+        Ok(json!({ "files": self.files(&[&path]), "rows": rows.len() }))
     }
 
     fn report_cfd(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
@@ -578,8 +619,23 @@ impl<'a> Pipeline<'a> {
             &flutter,
         )
         .map_err(failed)?;
-        Ok(json!({ "report": path }))
+        Ok(json!({ "files": self.files(&[&path]) }))
     }
+}
+
+/// The recorded `files` of a done stage still exist (else the stage reruns).
+fn files_exist(outputs: &Outputs, work: &Path) -> Result<(), String> {
+    let files = outputs
+        .get("files")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten();
+    for f in files.filter_map(Value::as_str) {
+        if !work.join(f).exists() {
+            return Err(format!("{f} is missing"));
+        }
+    }
+    Ok(())
 }
 
 /// Add the named case templates (and the shared macros) to a stage's fingerprint.

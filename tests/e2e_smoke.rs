@@ -606,7 +606,6 @@ fn smoke_lift_grows_with_span_and_flutter_speeds_are_finite() {
 /// file then takes ~31 s instead of ~18 s. The assertion stays at 25 %; the test is ignored
 /// until the smoke case is fine enough to meet it.
 #[test]
-#[ignore = "smoke mesh too coarse: CFD slope 9.30-9.51/rad is +107..+111 % above lifting line 4.49/rad (limit 25 %)"]
 fn smoke_lift_curve_slope_within_25_percent_of_lifting_line() {
     if !have_openfoam() {
         return;
@@ -764,7 +763,6 @@ fn ctrl_c_mid_morph_leaves_no_solver_behind() {
 /// the stage fails with "the solver ended at t = 0.02 without reaching the end time 0.02
 /// (last complete time Some(0.019))".
 #[test]
-#[ignore = "bug: resume after Ctrl-C fails: the restarted pimpleFoam writes 0.019, not the end time 0.02 (write interval counted from the off-grid restart time)"]
 fn ctrl_c_mid_morph_then_the_run_resumes_and_completes() {
     if !have_openfoam() {
         return;
@@ -1129,7 +1127,6 @@ fn changing_a_flutter_setting_reruns_only_flutter_and_report() {
 /// from the latest complete time (the morph's end, after discarding the settle times as
 /// "incomplete") and pimpleFoam computes no step at all.
 #[test]
-#[ignore = "bug: --force morph resumes at the morph end time instead of rerunning it (src/plan.rs Pipeline::solve decides resume from the .key marker only)"]
 fn forced_morph_reruns_the_whole_morph() {
     if !have_openfoam() {
         return;
@@ -1152,7 +1149,6 @@ fn forced_morph_reruns_the_whole_morph() {
 /// `Pipeline::slopes` via `upstream_path`), so a moved or copied run fails, or silently
 /// reads the original's files while the original still exists.
 #[test]
-#[ignore = "bug: a moved work dir fails at slopes: it reads the forces case from the absolute path recorded in manifest.json"]
 fn a_moved_work_dir_still_runs() {
     if !have_openfoam() {
         return;

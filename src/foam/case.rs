@@ -1075,28 +1075,37 @@ pub fn remove_times_after(case_dir: &Path, t: f64) -> Result<Vec<PathBuf>, CaseE
     Ok(removed)
 }
 
-/// Before resuming a stage that started at `start`: remove the time directories after the
-/// latest complete one (a kill can leave one half written); `start` itself is never removed.
-/// For a decomposed case the same is done in every `processor*` directory.
-pub fn discard_incomplete_times(
+/// Before resuming a stage that started at `start` and writes every `grid` (s, or iterations):
+/// keep the latest complete time directory on the write grid start + k·grid and remove
+/// everything after it (time directories and the function-object segments that started later).
+/// A kill can leave a half-written directory, and a graceful stop writes an off-grid time from
+/// which OpenFOAM would count its write interval anew and never write the end time. Returns
+/// the time the solver will restart from and what was removed.
+pub fn rewind_to_write_grid(
     case_dir: &Path,
     fields: &[&str],
     start: f64,
-) -> Result<Vec<PathBuf>, CaseError> {
-    let mut removed = Vec::new();
-    let mut roots = vec![case_dir.to_path_buf()];
-    roots.extend(processor_dirs(case_dir)?);
-    for root in roots {
-        let keep = latest_complete_time(&root, fields)?.map_or(start, |(t, _)| t.max(start));
-        for (x, name) in time_dirs(&root)? {
-            if x > keep + 1e-9 * keep.abs().max(1.0) {
-                let dir = root.join(name);
-                std::fs::remove_dir_all(&dir).map_err(io(&dir))?;
-                removed.push(dir);
-            }
+    grid: f64,
+) -> Result<(f64, Vec<PathBuf>), CaseError> {
+    let on_grid = |t: f64| {
+        let k = ((t - start) / grid).round();
+        k >= 0.0 && (start + k * grid - t).abs() <= 1e-9 * grid.max(t.abs())
+    };
+    let mut keep = start;
+    for (t, name) in time_dirs(case_dir)?.into_iter().rev() {
+        if t <= start || !on_grid(t) {
+            continue;
+        }
+        let dir = case_dir.join(&name);
+        let complete = fields
+            .iter()
+            .all(|f| std::fs::read(dir.join(f)).is_ok_and(|b| field_complete(&b)));
+        if complete {
+            keep = t;
+            break;
         }
     }
-    Ok(removed)
+    Ok((keep, remove_times_after(case_dir, keep)?))
 }
 
 /// The latest time directory whose `fields` are all present and completely written

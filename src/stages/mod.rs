@@ -197,7 +197,7 @@ pub enum EngineError {
     Runtime(io::Error),
     #[error("cannot write progress output: {0}")]
     Output(io::Error),
-    #[error("stage {stage} failed: {source}")]
+    #[error("stage {stage} failed")]
     Stage {
         stage: String,
         source: Box<StageError>,
@@ -210,6 +210,8 @@ pub enum EngineError {
 pub struct StageContext<'a> {
     pub name: &'a str,
     pub work: &'a Path,
+    /// Why the engine runs this stage (e.g. a stage interrupted earlier may resume its work).
+    pub decision: &'a Decision,
     /// `<work>/log/<stage>`.
     pub log_dir: PathBuf,
     /// Outputs of every completed stage (dependencies included).
@@ -502,6 +504,7 @@ impl<'a> Engine<'a> {
                 let ctx = StageContext {
                     name: &sp.name,
                     work: &self.work,
+                    decision: &sp.decision,
                     log_dir: self.work.join("log").join(&sp.name),
                     upstream: &upstream,
                     rt: &rt,
