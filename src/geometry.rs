@@ -40,6 +40,24 @@ pub struct WingGeometry {
     pub span_panels: usize,
 }
 
+impl WingGeometry {
+    /// The paper's section-5 wing: NACA 0012, chord 0.6 m, semi-span 1.5 m, with the notes'
+    /// 4° angle of attack, 0.1 m root extension, 60 × 30 surface panels.
+    pub fn paper() -> Self {
+        WingGeometry {
+            naca: "0012".into(),
+            chord: 0.6,
+            span: 1.5,
+            alpha_deg: 4.0,
+            taper: 1.0,
+            sweep_deg: 0.0,
+            root_extension: 0.1,
+            chord_panels: 60,
+            span_panels: 30,
+        }
+    }
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -394,17 +412,7 @@ mod tests {
     use super::*;
 
     fn paper() -> WingGeometry {
-        WingGeometry {
-            naca: "0012".into(),
-            chord: 0.6,
-            span: 1.5,
-            alpha_deg: 4.0,
-            taper: 1.0,
-            sweep_deg: 0.0,
-            root_extension: 0.1,
-            chord_panels: 60,
-            span_panels: 30,
-        }
+        WingGeometry::paper()
     }
 
     #[test]

@@ -3,52 +3,11 @@
 //! must give rows or a typed error, never a panic. `FORCES_FUZZ_ITERS` sets the iterations
 //! (default 20 000, a few seconds); regression inputs found by fuzzing are at the end.
 
-use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
-use pipeline::forces::Request;
-use pipeline::forces::parse::parse_reader;
-
-const NAMES: [&str; 6] = [
-    "force.dat",
-    "moment.dat",
-    "forces.dat",
-    "coefficient.dat",
-    "forceCoeffs.dat",
-    "force_0.5.dat",
-];
-
-/// The fuzz target's body (kept identical to the libFuzzer one).
+/// The fuzz target's body, shared with the libFuzzer target.
 fn harness(data: &[u8]) {
-    let Some((&sel, body)) = data.split_first() else {
-        return;
-    };
-    let name = NAMES[(sel as usize) % NAMES.len()];
-    let req = Request {
-        force: sel & 0x08 != 0,
-        moment: sel & 0x10 != 0,
-        coefficients: if sel & 0x20 != 0 {
-            vec!["Cl".into(), "Cd(f)".into()]
-        } else {
-            vec![]
-        },
-    };
-    let cap = 1 + (sel as usize >> 6) * 37;
-    let mut rows = 0usize;
-    let width = req.output_names().len();
-    let r = parse_reader(
-        BufReader::with_capacity(cap, body),
-        Path::new(name),
-        &req,
-        |t, v| {
-            assert!(t.is_finite());
-            assert_eq!(v.len(), width);
-            rows += 1;
-        },
-    );
-    if let Ok(s) = r {
-        assert_eq!(s.rows, rows);
-    }
+    pipeline::forces::parse::fuzz_one(data);
 }
 
 struct Rng(u64);

@@ -129,7 +129,7 @@ fn run(
     let r = e
         .run(&force, &mut out)
         .map(|_| ())
-        .map_err(|e| e.to_string());
+        .map_err(|e| error_chain(&e));
     (ran.take(), String::from_utf8(out).unwrap(), r)
 }
 
@@ -507,7 +507,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     e.catch_signals = false;
     e.supervision = quick();
     let err = e.run(&[], &mut std::io::sink()).unwrap_err();
-    let msg = err.to_string();
+    let msg = error_chain(&err);
     assert!(
         msg.contains("stage mesh failed: mesh/sh failed at t = 1: FOAM FATAL ERROR: bad mesh"),
         "{msg}"
@@ -639,4 +639,16 @@ fn the_first_failing_case_stops_the_others() {
         r[0]
     );
     assert!(matches!(r[1], Err(RunError::Failed(_))), "{:?}", r[1]);
+}
+
+/// An error and its sources, `: `-joined, as the CLI prints them.
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        cur = c.source();
+    }
+    s
 }

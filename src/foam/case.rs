@@ -117,17 +117,7 @@ impl CaseParams {
     /// The paper's section-5 case with the notes' flow conditions (20 m/s, 4°) on mesh c1.
     pub fn paper() -> Self {
         Self {
-            geometry: WingGeometry {
-                naca: "0012".into(),
-                chord: 0.6,
-                span: 1.5,
-                alpha_deg: 4.0,
-                taper: 1.0,
-                sweep_deg: 0.0,
-                root_extension: 0.1,
-                chord_panels: 60,
-                span_panels: 30,
-            },
+            geometry: WingGeometry::paper(),
             span_end: 2.0,
             morph_time: 0.8,
             settle_time: 2.2,
