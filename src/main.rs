@@ -144,7 +144,8 @@ fn dispatch(cli: Cli) -> Result<()> {
                 );
             }
             let t0 = std::time::Instant::now();
-            let pipeline = Pipeline::new(&spec, &file, &dir, aero.map(Into::into))?;
+            let pipeline = Pipeline::new(&spec, &file, &dir, aero.map(Into::into))
+                .with_context(|| file.display().to_string())?;
             let opts = Options {
                 backend: aero.map(Into::into),
                 force,
@@ -172,7 +173,8 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Status { file, work } => {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
-            let pipeline = Pipeline::new(&spec, &file, &dir, None)?;
+            let pipeline = Pipeline::new(&spec, &file, &dir, None)
+                .with_context(|| file.display().to_string())?;
             let status = pipeline.status()?;
             if let Some(h) = &status.running {
                 println!(

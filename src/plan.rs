@@ -39,7 +39,7 @@ pub enum PlanError {
     )]
     NoOpenFoam(version::VersionError),
     /// The case parameters are inconsistent.
-    #[error("cfd: {0}")]
+    #[error(transparent)]
     Case(#[from] foamcase::CaseError),
     /// The engine failed.
     #[error(transparent)]

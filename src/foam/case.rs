@@ -341,17 +341,17 @@ impl Case {
     /// Validate the parameters and size the domain.
     pub fn new(params: CaseParams, names: Names, work: &Path) -> Result<Self, CaseError> {
         let p = &params;
-        f::positive(p.speed, "cfd.speed")?;
-        f::positive(p.density, "cfd.density")?;
-        f::positive(p.nu, "cfd.nu")?;
-        f::positive(p.morph_time, "cfd.morph_time")?;
-        f::positive(p.settle_time, "cfd.settle_time")?;
-        f::positive(p.delta_t, "cfd.delta_t")?;
-        f::positive(p.write_interval, "cfd.write_interval")?;
+        f::positive(p.speed, "cfd.flow.speed")?;
+        f::positive(p.density, "cfd.flow.density")?;
+        f::positive(p.nu, "cfd.flow.viscosity")?;
+        f::positive(p.morph_time, "cfd.morph.duration")?;
+        f::positive(p.settle_time, "cfd.morph.settle")?;
+        f::positive(p.delta_t, "cfd.solver.time_step")?;
+        f::positive(p.write_interval, "cfd.solver.write_interval")?;
         f::positive(p.mesh.cell_size, "cfd.mesh.cell_size")?;
         if p.span_end.partial_cmp(&p.geometry.span) != Some(std::cmp::Ordering::Greater) {
             return Err(CaseError::Invalid {
-                field: "cfd.span_end",
+                field: "cfd.morph.final_semi_span",
                 message: format!(
                     "{} must exceed the initial span {}",
                     p.span_end, p.geometry.span
@@ -361,20 +361,20 @@ impl Case {
         let stretch = p.span_end / p.geometry.span;
         if stretch > p.mesh.max_stretch {
             return Err(CaseError::Invalid {
-                field: "cfd.span_end",
+                field: "cfd.morph.final_semi_span",
                 message: format!(
-                    "stretch S1/S0 = {stretch:.3} beyond mesh.max_stretch {} (notes §3: beyond +50 % the cells invert; refine or lengthen the domain)",
+                    "stretch S1/S0 = {stretch:.3} beyond mesh.max_stretch {} (the mesh motion is verified up to +50 %; beyond it cells invert: refine the mesh or lengthen the domain)",
                     p.mesh.max_stretch
                 ),
             });
         }
         for (field, total) in [
-            ("cfd.morph_time", p.morph_time),
-            ("cfd.settle_time", p.settle_time),
+            ("cfd.morph.duration", p.morph_time),
+            ("cfd.morph.settle", p.settle_time),
         ] {
             if !divides(p.delta_t, total) {
                 return Err(CaseError::Invalid {
-                    field: "cfd.delta_t",
+                    field: "cfd.solver.time_step",
                     message: format!(
                         "{} does not divide {field} = {total}: the morph must end exactly",
                         p.delta_t
@@ -384,7 +384,7 @@ impl Case {
         }
         if !divides(p.write_interval, p.morph_time) || !divides(p.delta_t, p.write_interval) {
             return Err(CaseError::Invalid {
-                field: "cfd.write_interval",
+                field: "cfd.solver.write_interval",
                 message: format!(
                     "{} must divide morph_time {} and be a multiple of delta_t {}",
                     p.write_interval, p.morph_time, p.delta_t
@@ -393,7 +393,7 @@ impl Case {
         }
         if p.n_procs == 0 || p.steady_iterations == 0 {
             return Err(CaseError::Invalid {
-                field: "cfd.n_procs/steady_iterations",
+                field: "cfd.parallel.np / cfd.solver.init_iterations",
                 message: "must be at least 1".into(),
             });
         }
@@ -731,7 +731,7 @@ impl Case {
         let n = self.params.n_procs as f64;
         let ctx = Ctx {
             n_procs: f::count(self.params.n_procs as u64),
-            split: f::vector([n, 1.0, 1.0], "cfd.n_procs")?,
+            split: f::vector([n, 1.0, 1.0], "cfd.parallel.np")?,
         };
         Ok(render("decomposeParDict", &ctx)?)
     }
@@ -778,7 +778,7 @@ impl Case {
             delta_t: if steady {
                 f::count(1)
             } else {
-                f::number(p.delta_t, "cfd.delta_t")?
+                f::number(p.delta_t, "cfd.solver.time_step")?
             },
             write_control: f::word(
                 if steady {
@@ -791,7 +791,7 @@ impl Case {
             write_interval: if steady {
                 f::count(p.steady_iterations as u64)
             } else {
-                f::number(p.write_interval, "cfd.write_interval")?
+                f::number(p.write_interval, "cfd.solver.write_interval")?
             },
             // Meshing output must be ascii (the polyMesh reader handles binary too).
             write_format: f::word(
@@ -800,16 +800,16 @@ impl Case {
                 } else {
                     "ascii"
                 },
-                "cfd.binary",
+                "cfd.solver.binary",
             )?,
             write_precision: f::count(10),
             time_precision: f::count(10),
             log: f::switch(p.log_forces),
             patches: f::patch_list(&[WING, TIP], "cfd.patches")?,
-            rho: f::positive(p.density, "cfd.density")?,
+            rho: f::positive(p.density, "cfd.flow.density")?,
             // Moments about the root quarter chord.
             cofr: f::vector([0.25 * c, 0.0, 0.0], "cfd.cofr")?,
-            speed: f::positive(p.speed, "cfd.speed")?,
+            speed: f::positive(p.speed, "cfd.flow.speed")?,
             lref: f::positive(c, "geometry.chord")?,
             aref: f::positive(p.geometry.planform_area(), "geometry.area")?,
         };
@@ -866,7 +866,7 @@ impl Case {
         let ctx = Ctx {
             object: f::word(self.names.transport_dict, "transport_dict")?,
             viscosity_model: self.names.viscosity_model_keyword,
-            nu: f::positive(self.params.nu, "cfd.nu")?,
+            nu: f::positive(self.params.nu, "cfd.flow.viscosity")?,
         };
         Ok(render("transportProperties", &ctx)?)
     }
@@ -899,9 +899,9 @@ impl Case {
         let ctx = Ctx {
             farfield: f::patch_regex(FARFIELD, "cfd.farfield")?,
             walls: f::patch_regex(&[WING, TIP], "cfd.patches")?,
-            velocity: f::vector([p.speed, 0.0, 0.0], "cfd.speed")?,
+            velocity: f::vector([p.speed, 0.0, 0.0], "cfd.flow.speed")?,
             // Free-stream ν̃ = 5ν (Spalart-Allmaras, fully turbulent).
-            nu_tilda: f::positive(5.0 * p.nu, "cfd.nu")?,
+            nu_tilda: f::positive(5.0 * p.nu, "cfd.flow.viscosity")?,
         };
         let mut out = Vec::new();
         for name in STEADY_FIELDS {
@@ -1268,17 +1268,22 @@ mod tests {
         assert!(matches!(
             case(p),
             Err(CaseError::Invalid {
-                field: "cfd.delta_t",
+                field: "cfd.solver.time_step",
                 ..
             })
         ));
         let mut p = CaseParams::paper();
         p.span_end = 2.5;
         let e = case(p).unwrap_err().to_string();
-        assert!(e.starts_with("cfd.span_end"), "{e}");
+        assert!(e.starts_with("cfd.morph.final_semi_span"), "{e}");
         let mut p = CaseParams::paper();
         p.speed = f64::NAN;
-        assert!(case(p).unwrap_err().to_string().starts_with("cfd.speed"));
+        assert!(
+            case(p)
+                .unwrap_err()
+                .to_string()
+                .starts_with("cfd.flow.speed")
+        );
     }
 
     #[test]
