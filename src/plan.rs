@@ -34,9 +34,7 @@ use crate::stages::{
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
     /// The OpenFOAM backend was chosen but no OpenFOAM was found.
-    #[error(
-        "the `openfoam` aero backend needs OpenFOAM: {0} (install Debian's `openfoam`, or use --aero canned)"
-    )]
+    #[error("the `openfoam` aero backend needs OpenFOAM: {0}; or run with --aero canned")]
     NoOpenFoam(version::VersionError),
     /// The case parameters are inconsistent.
     #[error(transparent)]
