@@ -540,7 +540,10 @@ impl<'a> System<'a> {
                     converged: true,
                 });
             }
-            k = if dn <= 1e-12 * p.norm_sqr() {
+            // Secant on k once the p step is below 1 % (its error is then ~1e-4 of the k
+            // change): near k → 0 the plain substitution k ← k_new contracts only by ~0.7 per
+            // step because of C(k)'s logarithmic slope, and would run out of iterations.
+            k = if dn <= 1e-4 * p.norm_sqr() {
                 kit.next(k, k_new)
             } else {
                 k_new
