@@ -75,6 +75,28 @@ pub fn theodorsen_exact(k: f64) -> c64 {
     h1 / (h1 + c64::new(0.0, 1.0) * h0)
 }
 
+/// C(k) with its first two derivatives (C, dC/dk, d²C/dk²) for k > 0, from H₀' = −H₁ and
+/// H₁' = H₀ − H₁/k: C' = i N/D², C'' = i (N'D − 2ND')/D³ with D = H₁ + iH₀,
+/// N = H₀² − H₀H₁/k + H₁², N' = (2H₀H₁/k − H₀² − H₁²)/k, D' = H₀ − H₁/k − iH₁.
+/// `None` for k ≤ 0 or a non-finite result (the logarithmic singularity at k = 0).
+pub fn theodorsen_exact_derivatives(k: f64) -> Option<(c64, c64, c64)> {
+    if !(k > 0.0) {
+        return None;
+    }
+    let i = c64::new(0.0, 1.0);
+    let h1 = c64::new(libm::j1(k), -libm::y1(k));
+    let h0 = c64::new(libm::j0(k), -libm::y0(k));
+    let d = h1 + i * h0;
+    let n = h0 * h0 - h0 * h1 / k + h1 * h1;
+    let dn = (2.0 * h0 * h1 / k - h0 * h0 - h1 * h1) / k;
+    let dd = h0 - h1 / k - i * h1;
+    let c = h1 / d;
+    let c1 = i * n / (d * d);
+    let c2 = i * (dn * d - 2.0 * n * dd) / (d * d * d);
+    let finite = |z: c64| z.re.is_finite() && z.im.is_finite();
+    (finite(c) && finite(c1) && finite(c2)).then_some((c, c1, c2))
+}
+
 /// R.T. Jones: C(k) ≈ 1 − 0.165/(1 − 0.0455 i/k) − 0.335/(1 − 0.3 i/k).
 pub fn theodorsen_jones(k: f64) -> c64 {
     if k <= 0.0 {
@@ -83,6 +105,17 @@ pub fn theodorsen_jones(k: f64) -> c64 {
     let one = c64::new(1.0, 0.0);
     one - 0.165 / c64::new(1.0, -0.0455 / k) - 0.335 / c64::new(1.0, -0.3 / k)
 }
+
+/// Reuse of exact C(k) evaluations: C, C', C'' at the last exact point k₀, and the
+/// second-order Taylor series for any k within 10⁻³ k₀ of it (remainder ~ (δ/k)³ ≲ 10⁻⁹ of C,
+/// see the test). The p-k iteration moves k by far less than that between its steps.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TheodorsenCache {
+    anchor: Option<(f64, c64, c64, c64)>,
+}
+
+/// Relative distance from the anchor within which [`TheodorsenCache`] uses the Taylor series.
+const TAYLOR_RADIUS: f64 = 1e-3;
 
 /// Aerodynamic model of the strips.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -295,6 +328,30 @@ impl AeroOperators {
         }
     }
 
+    /// C(k) of the model as [`Self::theodorsen`], with exact C(k) served from `cache` near its
+    /// last exact evaluation (second-order Taylor series, relative error ≲ 10⁻⁹).
+    pub fn theodorsen_cached(&self, k: f64, cache: &mut TheodorsenCache) -> c64 {
+        let AeroModel::Theodorsen {
+            function: TheodorsenFunction::Exact,
+        } = self.model
+        else {
+            return self.theodorsen(k);
+        };
+        if let Some((k0, c, c1, c2)) = cache.anchor
+            && (k - k0).abs() <= TAYLOR_RADIUS * k0
+        {
+            let d = k - k0;
+            return c + c1 * d + c2 * (0.5 * d * d);
+        }
+        match theodorsen_exact_derivatives(k) {
+            Some((c, c1, c2)) => {
+                cache.anchor = Some((k, c, c1, c2));
+                c
+            }
+            None => theodorsen_exact(k),
+        }
+    }
+
     /// Whether the loads depend on the reduced frequency.
     pub fn is_unsteady(&self) -> bool {
         matches!(self.model, AeroModel::Theodorsen { .. })
@@ -339,6 +396,31 @@ impl AeroOperators {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exact_derivatives_match_finite_differences_and_taylor() {
+        for &k in &[1e-3, 0.05, 0.4, 1.7, 2.5, 10.0] {
+            let (c, c1, c2) = theodorsen_exact_derivatives(k).unwrap();
+            assert_eq!(c, theodorsen_exact(k));
+            // Central differences, step 1e-4 k: truncation ~1e-8 relative.
+            let h = 1e-4 * k;
+            let fd1 = (theodorsen_exact(k + h) - theodorsen_exact(k - h)) / (2.0 * h);
+            let fd2 = (theodorsen_exact(k + h) - 2.0 * c + theodorsen_exact(k - h)) / (h * h);
+            assert!(
+                (fd1 - c1).norm() <= 1e-6 * c1.norm(),
+                "k = {k}: {fd1} vs {c1}"
+            );
+            assert!(
+                (fd2 - c2).norm() <= 1e-3 * c2.norm(),
+                "k = {k}: {fd2} vs {c2}"
+            );
+            // Second-order Taylor over δ = 1e-3 k: third-order remainder, ≤ 1e-9 of C.
+            let dk = 1e-3 * k;
+            let t = c + c1 * dk + c2 * (0.5 * dk * dk);
+            assert!((t - theodorsen_exact(k + dk)).norm() <= 1e-9 * c.norm());
+        }
+        assert!(theodorsen_exact_derivatives(0.0).is_none());
+    }
 
     #[test]
     fn jones_limits() {

@@ -151,6 +151,11 @@ pub fn newton_step(z: &mut [c64], dz: &mut [c64], n: usize) -> Option<c64> {
 /// Solve `z x = rhs` in place (complex, partial pivoting; `z` is destroyed). Returns false if
 /// `z` is exactly singular.
 pub fn solve_complex(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
+    if z.len() < n * n || rhs.len() < n {
+        return false;
+    }
+    let z = &mut z[..n * n];
+    let rhs = &mut rhs[..n];
     for col in 0..n {
         let mut piv = col;
         let mut best = z[col * n + col].norm_sqr();
@@ -170,23 +175,29 @@ pub fn solve_complex(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
             }
             rhs.swap(col, piv);
         }
-        let inv = z[col * n + col].inv();
-        for r in col + 1..n {
-            let f = z[r * n + col] * inv;
-            for j in col + 1..n {
-                let t = z[col * n + j];
-                z[r * n + j] -= f * t;
+        // Eliminate below the pivot; the pivot's reciprocal is kept on the diagonal for the
+        // back substitution.
+        let (top, bottom) = z.split_at_mut((col + 1) * n);
+        let inv = top[col * n + col].inv();
+        top[col * n + col] = inv;
+        let pivot_row = &top[col * n + col + 1..col * n + n];
+        let (rhs_top, rhs_bottom) = rhs.split_at_mut(col + 1);
+        let rc = rhs_top[col];
+        for (row, b) in bottom.chunks_exact_mut(n).zip(rhs_bottom.iter_mut()) {
+            let f = row[col] * inv;
+            for (a, &t) in row[col + 1..].iter_mut().zip(pivot_row) {
+                *a -= f * t;
             }
-            let t = rhs[col];
-            rhs[r] -= f * t;
+            *b -= f * rc;
         }
     }
     for col in (0..n).rev() {
+        let row = &z[col * n..col * n + n];
         let mut s = rhs[col];
-        for k in col + 1..n {
-            s -= z[col * n + k] * rhs[k];
+        for (a, x) in row[col + 1..].iter().zip(&rhs[col + 1..]) {
+            s -= a * x;
         }
-        rhs[col] = s / z[col * n + col];
+        rhs[col] = s * row[col];
     }
     true
 }

@@ -33,7 +33,7 @@ use faer::c64;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::aero::{AeroError, AeroOperators, AeroSettings};
+use crate::aero::{AeroError, AeroOperators, AeroSettings, TheodorsenCache};
 use crate::structure::ModalModel;
 
 /// Errors of the flutter solution.
@@ -218,6 +218,7 @@ struct Work {
     k: Vec<c64>,
     z: Vec<c64>,
     dz: Vec<c64>,
+    theodorsen: TheodorsenCache,
 }
 
 /// A morph state's aeroelastic system at one density.
@@ -239,6 +240,7 @@ impl<'a> System<'a> {
             k: vec![c64::new(0.0, 0.0); n2],
             z: vec![c64::new(0.0, 0.0); n2],
             dz: vec![c64::new(0.0, 0.0); n2],
+            theodorsen: TheodorsenCache::default(),
         }
     }
 
@@ -251,7 +253,7 @@ impl<'a> System<'a> {
         for (z, e) in w.k.iter_mut().zip(&self.modal.stiffness.data) {
             *z = c64::new(*e, 0.0);
         }
-        let ck = self.ops.theodorsen(k);
+        let ck = self.ops.theodorsen_cached(k, &mut w.theodorsen);
         self.ops
             .add_to(self.rho, v, ck, &mut w.m, &mut w.c, &mut w.k);
     }
