@@ -366,8 +366,23 @@ impl AeroOperators {
     /// Theodorsen's harmonic load; unlike the real (Hassig) form it has no G(k)/k term, so it
     /// stays continuous as k → 0 (C → 1) and heavily damped roots keep a consistent k.
     pub fn add_to(&self, rho: f64, v: f64, ck: c64, m: &mut [f64], c: &mut [c64], kk: &mut [c64]) {
+        self.add_mass(rho, m);
+        self.add_damping_stiffness(rho, v, ck, c, kk);
+    }
+
+    /// The mass part of [`Self::add_to`]: m += ρM_a (independent of V and k).
+    pub fn add_mass(&self, rho: f64, m: &mut [f64]) {
+        if let AeroModel::Theodorsen { .. } = self.model {
+            for (mi, a) in m.iter_mut().zip(&self.m_nc.data) {
+                *mi += rho * a;
+            }
+        }
+    }
+
+    /// The damping and stiffness part of [`Self::add_to`]: c += ρB_a(V, k), kk += ρK_a(V, k).
+    pub fn add_damping_stiffness(&self, rho: f64, v: f64, ck: c64, c: &mut [c64], kk: &mut [c64]) {
         let b = self.b;
-        let n2 = m.len();
+        let n2 = c.len().min(kk.len());
         match self.model {
             AeroModel::QuasiSteady { .. } => {
                 let (sk, sc) = (rho * v * v * b, rho * v * b);
@@ -379,7 +394,6 @@ impl AeroOperators {
             AeroModel::Theodorsen { .. } => {
                 let (sk, sc) = (ck * (rho * v * v * b), ck * (rho * v * b));
                 for i in 0..n2 {
-                    m[i] += rho * self.m_nc.data[i];
                     kk[i] += sk * self.r_psi.data[i];
                     c[i] += sc * self.s_w.data[i] + rho * v * self.b_nc.data[i];
                 }

@@ -151,6 +151,25 @@ pub fn newton_step(z: &mut [c64], dz: &mut [c64], n: usize) -> Option<c64> {
 /// Solve `z x = rhs` in place (complex, partial pivoting; `z` is destroyed). Returns false if
 /// `z` is exactly singular.
 pub fn solve_complex(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
+    // Fixed sizes let the compiler unroll the small loops (the usual mode counts).
+    match n {
+        2 => solve_complex_fixed::<2>(z, rhs),
+        3 => solve_complex_fixed::<3>(z, rhs),
+        4 => solve_complex_fixed::<4>(z, rhs),
+        5 => solve_complex_fixed::<5>(z, rhs),
+        6 => solve_complex_fixed::<6>(z, rhs),
+        8 => solve_complex_fixed::<8>(z, rhs),
+        _ => solve_complex_any(z, rhs, n),
+    }
+}
+
+fn solve_complex_fixed<const N: usize>(z: &mut [c64], rhs: &mut [c64]) -> bool {
+    solve_complex_any(z, rhs, N)
+}
+
+// Gaussian elimination with partial pivoting, forward elimination then back substitution.
+#[inline(always)]
+fn solve_complex_any(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
     if z.len() < n * n || rhs.len() < n {
         return false;
     }

@@ -218,6 +218,7 @@ struct Work {
     k: Vec<c64>,
     z: Vec<c64>,
     dz: Vec<c64>,
+    u: Vec<c64>,
     theodorsen: TheodorsenCache,
 }
 
@@ -232,21 +233,24 @@ struct System<'a> {
 }
 
 impl<'a> System<'a> {
+    // Scratch space; the mass A + ρM_a is constant per state and set here once.
     fn work(&self) -> Work {
         let n2 = self.n * self.n;
+        let mut m = self.modal.mass.data.clone();
+        self.ops.add_mass(self.rho, &mut m);
         Work {
-            m: vec![0.0; n2],
+            m,
             c: vec![c64::new(0.0, 0.0); n2],
             k: vec![c64::new(0.0, 0.0); n2],
             z: vec![c64::new(0.0, 0.0); n2],
             dz: vec![c64::new(0.0, 0.0); n2],
+            u: vec![c64::new(0.0, 0.0); self.n],
             theodorsen: TheodorsenCache::default(),
         }
     }
 
-    // M = A + ρM_a, C = D + ρB_a, K = E + ρK_a at (V, k).
+    // C = D + ρB_a, K = E + ρK_a at (V, k); M = A + ρM_a is set once by `work`.
     fn build(&self, v: f64, k: f64, w: &mut Work) {
-        w.m.copy_from_slice(&self.modal.mass.data);
         for (z, d) in w.c.iter_mut().zip(&self.modal.damping.data) {
             *z = c64::new(*d, 0.0);
         }
@@ -255,7 +259,7 @@ impl<'a> System<'a> {
         }
         let ck = self.ops.theodorsen_cached(k, &mut w.theodorsen);
         self.ops
-            .add_to(self.rho, v, ck, &mut w.m, &mut w.c, &mut w.k);
+            .add_damping_stiffness(self.rho, v, ck, &mut w.c, &mut w.k);
     }
 
     // k = |Im p| b/V (0 for a real root).
@@ -492,7 +496,33 @@ impl<'a> System<'a> {
         }
         let scale = x0[s].inv();
         let mut x: Vec<c64> = x0.iter().map(|&c| c * scale).collect();
-        let mut u = vec![c64::new(0.0, 0.0); n];
+        let mut u = std::mem::take(&mut w.u);
+        u.clear();
+        u.resize(n, c64::new(0.0, 0.0));
+        let found = self.inverse_iteration_steps(v, p0, k0, s, &mut x, &mut u, w);
+        w.u = u;
+        found.map(|(p, k)| Root {
+            p,
+            k,
+            vec: x,
+            converged: true,
+        })
+    }
+
+    // The steps of [`Self::solve_inverse_iteration`] from (p0, k0) with x normalised at entry s;
+    // the converged (p, k) or None.
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_iteration_steps(
+        &self,
+        v: f64,
+        p0: c64,
+        k0: f64,
+        s: usize,
+        x: &mut [c64],
+        u: &mut [c64],
+        w: &mut Work,
+    ) -> Option<(c64, f64)> {
+        let n = self.n;
         let (mut p, mut k) = (p0, k0);
         let mut built_k = f64::NAN;
         let mut kit = KIteration::default();
@@ -502,20 +532,24 @@ impl<'a> System<'a> {
                 built_k = k;
             }
             // Z into w.z and u = Z' x.
-            let p2 = p * p;
-            for i in 0..n {
+            let (p2, p_twice) = (p * p, 2.0 * p);
+            let rows =
+                w.z.chunks_exact_mut(n)
+                    .zip(w.m.chunks_exact(n))
+                    .zip(w.c.chunks_exact(n).zip(w.k.chunks_exact(n)));
+            for (((zr, mr), (cr, kr)), ui) in rows.zip(u.iter_mut()) {
                 let mut acc = c64::new(0.0, 0.0);
-                for j in 0..n {
-                    let idx = i * n + j;
-                    let (m, c) = (w.m[idx], w.c[idx]);
-                    w.z[idx] = p2 * m + p * c + w.k[idx];
-                    acc += (2.0 * p * m + c) * x[j];
+                for ((z, &m), ((&c, &kk), &xj)) in
+                    zr.iter_mut().zip(mr).zip(cr.iter().zip(kr).zip(x.iter()))
+                {
+                    *z = p2 * m + p * c + kk;
+                    acc += (p_twice * m + c) * xj;
                 }
-                u[i] = acc;
+                *ui = acc;
             }
-            let d = if linalg::solve_complex(&mut w.z, &mut u, n) && u[s].norm_sqr() > 0.0 {
+            let d = if linalg::solve_complex(&mut w.z, u, n) && u[s].norm_sqr() > 0.0 {
                 let inv = u[s].inv();
-                for (xi, ui) in x.iter_mut().zip(&u) {
+                for (xi, ui) in x.iter_mut().zip(u.iter()) {
                     *xi = ui * inv;
                 }
                 inv
@@ -535,12 +569,7 @@ impl<'a> System<'a> {
             let dn = d.norm_sqr();
             // Quadratic convergence: after a step of relative size 1e-6 the error is ~1e-12.
             if dn <= 1e-12 * p.norm_sqr() && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
-                return Some(Root {
-                    p,
-                    k: k_new,
-                    vec: x,
-                    converged: true,
-                });
+                return Some((p, k_new));
             }
             // Secant on k once the p step is below 1 % (its error is then ~1e-4 of the k
             // change): near k → 0 the plain substitution k ← k_new contracts only by ~0.7 per
@@ -695,15 +724,15 @@ pub fn solve_state(
         let v = speeds[j];
         for hist in history.iter_mut() {
             let p_pred = predict(hist, speeds, v);
-            let prev = hist[j - 1].vec.clone();
-            let root = sys.solve_tracked(v, p_pred, &prev, &mut w, &mut fallbacks)?;
+            let root = sys.solve_tracked(v, p_pred, &hist[j - 1].vec, &mut w, &mut fallbacks)?;
             hist.push(root);
         }
         // Two modes on one root: redo them by full eigen-solution and MAC.
         for a in 0..n {
             for b in a + 1..n {
                 let (pa, pb) = (history[a][j].p, history[b][j].p);
-                if (pa - pb).norm() <= 1e-7 * pa.norm().max(pb.norm()) {
+                // |pa − pb| ≤ 1e-7 max(|pa|, |pb|), squared.
+                if (pa - pb).norm_sqr() <= 1e-14 * pa.norm_sqr().max(pb.norm_sqr()) {
                     for m in [a, b] {
                         let prev = history[m][j - 1].clone();
                         let p_pred = predict(&history[m][..j], speeds, v);
