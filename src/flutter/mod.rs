@@ -10,7 +10,7 @@
 //! Two ways to find each mode's root ([`Tracking`]): `FullEigen` solves the whole 2n×2n
 //! state-space eigenproblem (faer) in every k iteration and picks the eigenvalue whose
 //! eigenvector best matches (MAC) the mode's eigenvector at the previous speed.
-//! `Continuation` (default) predicts the root from the previous speeds (quadratic in V) and
+//! `Continuation` (default) predicts the root from the previous speeds (cubic in V) and
 //! converges it jointly with k by Ruhe's nonlinear inverse iteration on Z(p) = p²M + pC + K
 //! (Newton for the eigenpair: one small complex LU per step, the eigenvector comes with it;
 //! Newton on det Z(p) is the second try), then checks the MAC of its eigenvector against the
@@ -657,8 +657,8 @@ impl KIteration {
     }
 }
 
-// Predictor p(V) from the last roots of a mode: quadratic (Lagrange) through three, linear
-// through two.
+// Predictor p(V) from the last roots of a mode: cubic (Lagrange) through four, quadratic
+// through three, linear through two.
 fn predict(hist: &[Root], speeds: &[f64], v: f64) -> c64 {
     let len = hist.len();
     let p = match len {
@@ -668,13 +668,33 @@ fn predict(hist: &[Root], speeds: &[f64], v: f64) -> c64 {
             let (v0, v1) = (speeds[0], speeds[1]);
             hist[1].p + (hist[1].p - hist[0].p) * ((v - v1) / (v1 - v0))
         }
-        _ => {
+        3 => {
             let (x0, x1, x2) = (speeds[len - 3], speeds[len - 2], speeds[len - 1]);
             let (y0, y1, y2) = (hist[len - 3].p, hist[len - 2].p, hist[len - 1].p);
             let l0 = (v - x1) * (v - x2) / ((x0 - x1) * (x0 - x2));
             let l1 = (v - x0) * (v - x2) / ((x1 - x0) * (x1 - x2));
             let l2 = (v - x0) * (v - x1) / ((x2 - x0) * (x2 - x1));
             y0 * l0 + y1 * l1 + y2 * l2
+        }
+        _ => {
+            // Cubic (Lagrange) through the last four.
+            let x = [
+                speeds[len - 4],
+                speeds[len - 3],
+                speeds[len - 2],
+                speeds[len - 1],
+            ];
+            let mut acc = c64::new(0.0, 0.0);
+            for i in 0..4 {
+                let mut l = 1.0;
+                for j in 0..4 {
+                    if j != i {
+                        l *= (v - x[j]) / (x[i] - x[j]);
+                    }
+                }
+                acc += hist[len - 4 + i].p * l;
+            }
+            acc
         }
     };
     // Keep a predicted oscillatory root oscillatory.
