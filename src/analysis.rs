@@ -280,12 +280,7 @@ pub fn vg_figure(summary: &SummaryRow, vg: &[&VgRow]) -> plot::VgPlot {
 
 /// Flutter speed against span extension, one series per variant (the paper's Fig 4b).
 pub fn span_sweep_figure(spec: &Spec, rows: &[SummaryRow]) -> plot::SpanSweepPlot {
-    let mut variants: Vec<&str> = Vec::new();
-    for r in rows {
-        if !variants.contains(&r.variant.as_str()) {
-            variants.push(&r.variant);
-        }
-    }
+    let variants = report::variants(rows);
     plot::SpanSweepPlot {
         title: format!("{}: flutter speed against span extension", spec.name),
         series: variants
@@ -350,12 +345,7 @@ pub fn write_report(
     vg: &[VgRow],
 ) -> Result<std::path::PathBuf, plot::PlotError> {
     let mut figures = Vec::new();
-    let mut variants: Vec<&str> = Vec::new();
-    for r in summary {
-        if !variants.contains(&r.variant.as_str()) {
-            variants.push(&r.variant);
-        }
-    }
+    let variants = report::variants(summary);
     if summary.len() > variants.len() {
         let stem = "flutter_vs_extension";
         let fig = plot::render_to(&span_sweep_figure(spec, summary), results_dir, stem)?;

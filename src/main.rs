@@ -218,12 +218,7 @@ fn print_summary(path: &Path) -> Result<()> {
         "{:<18} {:>6} {:>9} {:>11} {:>9} {:>11} {:>9} {:>5}",
         "variant", "p", "span m", "V_F m/s", "f_F Hz", "V_div m/s", "dV_F %", "mode"
     );
-    let mut variants: Vec<&str> = Vec::new();
-    for r in &rows {
-        if !variants.contains(&r.variant.as_str()) {
-            variants.push(&r.variant);
-        }
-    }
+    let variants = pipeline::report::variants(&rows);
     for v in variants {
         let mine: Vec<&SummaryRow> = rows.iter().filter(|r| r.variant == v).collect();
         let n = mine.len();

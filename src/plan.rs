@@ -20,7 +20,6 @@ use crate::foam::version::{self, Installation};
 use crate::foam::{Case, CaseParams, MeshParams, Stage as FoamStage};
 use crate::forces::{self, ForceQuery};
 use crate::geometry::WingGeometry;
-use crate::morph::MorphSchedule;
 use crate::runner::{Job, ProgressHub};
 use crate::slopes::{self, EvalTimes, SlopeConfig};
 use crate::spec::{AeroBackend, CfdSpec, MeshPreset, Spec};
@@ -698,15 +697,6 @@ pub fn case_params(cfd: &CfdSpec) -> CaseParams {
         n_procs: cfd.parallel.as_ref().map_or(1, |p| p.np),
         log_forces: cfd.solver.log_forces,
         binary: cfd.solver.binary,
-    }
-}
-
-/// The morph schedule of a CFD spec.
-pub fn schedule(cfd: &CfdSpec) -> MorphSchedule {
-    MorphSchedule {
-        span0: cfd.wing.semi_span,
-        span1: cfd.morph.final_semi_span,
-        duration: cfd.morph.duration,
     }
 }
 

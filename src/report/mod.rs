@@ -116,6 +116,17 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), ReportErro
     })
 }
 
+/// The variant names of summary rows, in order of first appearance.
+pub fn variants(rows: &[SummaryRow]) -> Vec<&str> {
+    let mut names: Vec<&str> = Vec::new();
+    for r in rows {
+        if !names.contains(&r.variant.as_str()) {
+            names.push(&r.variant);
+        }
+    }
+    names
+}
+
 /// Percentage change of `v` from `base`: 100·(v − base)/base.
 pub fn change_pct(v: f64, base: f64) -> f64 {
     100.0 * (v - base) / base
