@@ -15,7 +15,11 @@
 //! (Newton for the eigenpair: one small complex LU per step, the eigenvector comes with it;
 //! Newton on det Z(p) is the second try), then checks the MAC of its eigenvector against the
 //! previous speed's; a failed check or a failed iteration falls back to `FullEigen` for that
-//! point (counted in [`StateResult::fallbacks`]).
+//! point (counted in [`StateResult::fallbacks`]). The k update is a Newton step on
+//! g(k) = Im p(k)·b/V − k with each mode's dp/dk remembered from its last k iteration (a
+//! secant while none is known); a real root is followed on the real axis (k = 0) first. The
+//! convergence test is the same either way: a p step below 10⁻⁶|p| with k unchanged to
+//! `k_tolerance`.
 //!
 //! The aerodynamic load uses the complex form (C(k) times the downwash taken with p, see
 //! [`crate::aero::AeroOperators::add_to`]): identical to Theodorsen at zero damping, hence at
@@ -487,6 +491,7 @@ impl<'a> System<'a> {
         p0: c64,
         k0: f64,
         x0: &[c64],
+        slope: &mut Option<c64>,
         w: &mut Work,
     ) -> Option<Root> {
         let n = self.n;
@@ -499,7 +504,7 @@ impl<'a> System<'a> {
         let mut u = std::mem::take(&mut w.u);
         u.clear();
         u.resize(n, c64::new(0.0, 0.0));
-        let found = self.inverse_iteration_steps(v, p0, k0, s, &mut x, &mut u, w);
+        let found = self.inverse_iteration_steps(v, p0, k0, s, &mut x, &mut u, slope, w);
         w.u = u;
         found.map(|(p, k)| Root {
             p,
@@ -520,12 +525,15 @@ impl<'a> System<'a> {
         s: usize,
         x: &mut [c64],
         u: &mut [c64],
+        slope: &mut Option<c64>,
         w: &mut Work,
     ) -> Option<(c64, f64)> {
         let n = self.n;
         let (mut p, mut k) = (p0, k0);
         let mut built_k = f64::NAN;
         let mut kit = KIteration::default();
+        // (k, p) of the last step whose p had settled for its k: two of them give dp/dk.
+        let mut settled: Option<(f64, c64)> = None;
         for _ in 0..16 {
             if built_k != k {
                 self.build(v, k, w);
@@ -574,13 +582,43 @@ impl<'a> System<'a> {
             // Secant on k once the p step is below 1 % (its error is then ~1e-4 of the k
             // change): near k → 0 the plain substitution k ← k_new contracts only by ~0.7 per
             // step because of C(k)'s logarithmic slope, and would run out of iterations.
-            k = if dn <= 1e-4 * p.norm_sqr() {
-                kit.next(k, k_new)
-            } else {
-                k_new
-            };
+            if dn > 1e-4 * p.norm_sqr() || !self.ops.is_unsteady() {
+                k = k_new;
+                continue;
+            }
+            if let Some((ka, pa)) = settled
+                && k != ka
+            {
+                *slope = Some((p - pa) / (k - ka));
+            }
+            settled = Some((k, p));
+            // Newton on g(k) = Im p(k)·b/V − k with the mode's dp/dk (from this iteration or
+            // the previous speed's), p moved along it; the secant of `kit` without one.
+            match slope.and_then(|sl| self.k_newton(v, k, k_new, sl)) {
+                Some((kn, sl)) => {
+                    p += sl * (kn - k);
+                    p.im = p.im.max(0.0);
+                    k = kn;
+                }
+                None => k = kit.next(k, k_new),
+            }
         }
         None
+    }
+
+    // Newton step k − g/g' on g(k) = Im p(k)·b/V − k (g = k_new − k) with dp/dk = `slope`;
+    // None when g' is near zero or the step leaves [0, 2k] (then the secant takes over).
+    fn k_newton(&self, v: f64, k: f64, k_new: f64, slope: c64) -> Option<(f64, c64)> {
+        let dg = slope.im * self.b / v - 1.0;
+        if !(dg.abs() > 1e-3) {
+            return None;
+        }
+        let kn = k - (k_new - k) / dg;
+        if kn.is_finite() && kn >= 0.0 && (kn - k).abs() <= 0.01 * k.max(1e-6) {
+            Some((kn, slope))
+        } else {
+            None
+        }
     }
 
     // Z = p²M + pC + K and Z' = 2pM + C from the built matrices.
@@ -599,19 +637,31 @@ impl<'a> System<'a> {
         v: f64,
         p_pred: c64,
         previous: &[c64],
+        slope: &mut Option<c64>,
         w: &mut Work,
         fallbacks: &mut usize,
     ) -> Result<Root, FlutterError> {
         let k_pred = self.k_of(p_pred, v);
         if self.settings.tracking == Tracking::Continuation {
+            let oscillatory = p_pred.im > 0.0 && p_pred.im * p_pred.im > 1e-12 * p_pred.norm_sqr();
+            if !oscillatory {
+                // A real prediction: follow the real root first (k = 0, so C(0) = 1 and the
+                // system is real); when that root is gone, the nudged start below finds the pair.
+                let real = c64::new(p_pred.re, 0.0);
+                if let Some(r) = self.solve_inverse_iteration(v, real, 0.0, previous, slope, w)
+                    && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
+                {
+                    return Ok(r);
+                }
+            }
             // A real prediction is nudged off the axis so Newton can reach a complex root too.
-            let start = if p_pred.im > 0.0 && p_pred.im * p_pred.im > 1e-12 * p_pred.norm_sqr() {
+            let start = if oscillatory {
                 p_pred
             } else {
                 p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
             };
             let found = self
-                .solve_inverse_iteration(v, start, k_pred, previous, w)
+                .solve_inverse_iteration(v, start, k_pred, previous, slope, w)
                 .or_else(|| self.solve_newton_joint(v, start, k_pred, w))
                 .or_else(|| self.solve_newton(v, start, k_pred, w));
             if let Some(r) = found
@@ -740,11 +790,14 @@ pub fn solve_state(
         let root = sys.solve_full(v0, omega * sys.b / v0, &shape, c64::new(0.0, omega), &mut w)?;
         history[r].push(root);
     }
+    // slopes[mode] = the last dp/dk seen in its k iteration (a Newton step on k at the next speed).
+    let mut slopes: Vec<Option<c64>> = vec![None; n];
     for j in 1..ns {
         let v = speeds[j];
-        for hist in history.iter_mut() {
+        for (hist, slope) in history.iter_mut().zip(slopes.iter_mut()) {
             let p_pred = predict(hist, speeds, v);
-            let root = sys.solve_tracked(v, p_pred, &hist[j - 1].vec, &mut w, &mut fallbacks)?;
+            let previous = &hist[j - 1].vec;
+            let root = sys.solve_tracked(v, p_pred, previous, slope, &mut w, &mut fallbacks)?;
             hist.push(root);
         }
         // Two modes on one root: redo them by full eigen-solution and MAC.
@@ -789,7 +842,15 @@ pub fn solve_state(
             let (lo, hi) = (&hist[j - 1], &hist[j]);
             let oscillatory = lo.p.im > 0.0 && hi.p.im > 0.0;
             if oscillatory && lo.damping() > 0.0 && hi.damping() <= 0.0 {
-                let c = refine_crossing(&sys, r, (speeds[j - 1], lo), (speeds[j], hi), &mut w)?;
+                let mut slope = slopes[r];
+                let c = refine_crossing(
+                    &sys,
+                    r,
+                    (speeds[j - 1], lo),
+                    (speeds[j], hi),
+                    &mut slope,
+                    &mut w,
+                )?;
                 crossings.push(c);
                 break;
             }
@@ -818,6 +879,7 @@ fn refine_crossing(
     mode: usize,
     lo: (f64, &Root),
     hi: (f64, &Root),
+    slope: &mut Option<c64>,
     w: &mut Work,
 ) -> Result<Crossing, FlutterError> {
     let (va, ra) = lo;
@@ -837,7 +899,7 @@ fn refine_crossing(
         // Predictor: linear in V between the bracketing roots.
         let t = (c - va) / (vb - va);
         let p_pred = ra.p + (rb.p - ra.p) * t;
-        let root = sys.solve_tracked(c, p_pred, &ra.vec, w, &mut dummy)?;
+        let root = sys.solve_tracked(c, p_pred, &ra.vec, slope, w, &mut dummy)?;
         let fc = root.damping();
         best = root;
         best_v = c;
