@@ -6,6 +6,10 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use faer::c64;
+use smallvec::SmallVec;
+
+// Scratch copies stay on the stack up to 8 × 8 (the usual mode counts).
+type Scratch<T> = SmallVec<[T; 64]>;
 
 /// Solve `a x = rhs` in place for `ncols` right-hand sides stored row-major (n × ncols),
 /// Gaussian elimination with partial pivoting on a copy of `a` (n × n). Returns false if
@@ -62,7 +66,7 @@ pub fn solve_real(a: &[f64], n: usize, rhs: &mut [f64], ncols: usize) -> bool {
 
 /// Determinant of a real matrix (partial-pivot LU on a copy).
 pub fn det_real(a: &[f64], n: usize) -> f64 {
-    let mut m = a.to_vec();
+    let mut m: Scratch<f64> = SmallVec::from_slice(a);
     let mut det = 1.0;
     for col in 0..n {
         let mut piv = col;
@@ -224,7 +228,7 @@ fn solve_complex_any(z: &mut [c64], rhs: &mut [c64], n: usize) -> bool {
 /// A null vector of a (numerically) singular complex matrix: full-pivot LU, the smallest
 /// pivot is last; solve U y = 0 with y_last = 1 and undo the column permutation.
 pub fn null_vector(z: &mut [c64], n: usize, out: &mut [c64]) {
-    let mut colperm: Vec<usize> = (0..n).collect();
+    let mut colperm: SmallVec<[usize; 8]> = (0..n).collect();
     for step in 0..n {
         let (mut pr, mut pc, mut best) = (step, step, -1.0);
         for r in step..n {
@@ -261,7 +265,7 @@ pub fn null_vector(z: &mut [c64], n: usize, out: &mut [c64]) {
         }
     }
     // Rank n−1: y_{n−1} = 1, back-substitute rows n−2 … 0 (rows with zero pivot get 0).
-    let mut y = vec![c64::new(0.0, 0.0); n];
+    let mut y: SmallVec<[c64; 8]> = smallvec::smallvec![c64::new(0.0, 0.0); n];
     y[n - 1] = c64::new(1.0, 0.0);
     for i in (0..n - 1).rev() {
         let mut s = c64::new(0.0, 0.0);

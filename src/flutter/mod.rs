@@ -35,6 +35,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use faer::c64;
 use serde::Serialize;
+use smallvec::SmallVec;
 use thiserror::Error;
 
 use crate::aero::{AeroError, AeroOperators, AeroSettings, TheodorsenCache};
@@ -340,19 +341,7 @@ impl<'a> System<'a> {
         for _ in 0..self.settings.max_iterations {
             self.build(v, k, w);
             let roots = self.eigen(v, w)?;
-            let mut pick: Option<(f64, f64, usize)> = None;
-            for (idx, (p, q)) in roots.iter().enumerate() {
-                let m = linalg::mac(reference, q);
-                let dist = (p - p_ref).norm();
-                let better = match pick {
-                    None => true,
-                    Some((bm, bd, _)) => m > bm + 1e-3 || (m > bm - 1e-3 && dist < bd),
-                };
-                if better {
-                    pick = Some((m, dist, idx));
-                }
-            }
-            let Some((_, _, idx)) = pick else {
+            let Some(idx) = pick_by_mac(&roots, reference, p_ref) else {
                 return Err(FlutterError::Eigen {
                     speed: v,
                     reason: "no eigenvalue with Im p ≥ 0".into(),
@@ -376,6 +365,33 @@ impl<'a> System<'a> {
             speed: v,
             reason: "no iteration ran (max_iterations = 0)".into(),
         })
+    }
+
+    // Root of one mode at the first speed from its in-vacuo frequency and shape: one full
+    // eigen-solution at the in-vacuo k picks the root by MAC, inverse iteration converges it
+    // jointly with k; the full k iteration ([`Self::solve_full`]) when that fails.
+    fn solve_first(
+        &self,
+        v: f64,
+        omega: f64,
+        shape: &[c64],
+        w: &mut Work,
+    ) -> Result<Root, FlutterError> {
+        let (k0, p_ref) = (omega * self.b / v, c64::new(0.0, omega));
+        if self.settings.tracking == Tracking::Continuation {
+            self.build(v, k0, w);
+            let roots = self.eigen(v, w)?;
+            if let Some(idx) = pick_by_mac(&roots, shape, p_ref) {
+                let (p, q) = &roots[idx];
+                let k = self.k_of(*p, v);
+                if let Some(r) = self.solve_inverse_iteration(v, *p, k, q, &mut None, w)
+                    && linalg::mac(&r.vec, q) >= self.settings.mac_threshold
+                {
+                    return Ok(r);
+                }
+            }
+        }
+        self.solve_full(v, k0, shape, p_ref, w)
     }
 
     // Newton on det Z(p) inside the k iteration; None when it fails (caller falls back).
@@ -678,9 +694,27 @@ impl<'a> System<'a> {
     fn static_det(&self, v: f64, ks: &[f64]) -> f64 {
         let e = &self.modal.stiffness.data;
         let s = self.rho * v * v;
-        let m: Vec<f64> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
+        let m: SmallVec<[f64; 64]> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
         linalg::det_real(&m, self.n)
     }
+}
+
+// The root whose eigenvector best matches `reference` (MAC; within 10⁻³ the one nearest
+// `p_ref`), None if there is none.
+fn pick_by_mac(roots: &[(c64, Vec<c64>)], reference: &[c64], p_ref: c64) -> Option<usize> {
+    let mut pick: Option<(f64, f64, usize)> = None;
+    for (idx, (p, q)) in roots.iter().enumerate() {
+        let m = linalg::mac(reference, q);
+        let dist = (p - p_ref).norm();
+        let better = match pick {
+            None => true,
+            Some((bm, bd, _)) => m > bm + 1e-3 || (m > bm - 1e-3 && dist < bd),
+        };
+        if better {
+            pick = Some((m, dist, idx));
+        }
+    }
+    pick.map(|(_, _, idx)| idx)
 }
 
 /// The k update of the p-k iteration: a secant step on g(k) = Im(p(k))·b/V − k, clamped to
@@ -787,7 +821,7 @@ pub fn solve_state(
         let shape: Vec<c64> = (0..n)
             .map(|i| c64::new(modal.mode_shapes.get(i, r), 0.0))
             .collect();
-        let root = sys.solve_full(v0, omega * sys.b / v0, &shape, c64::new(0.0, omega), &mut w)?;
+        let root = sys.solve_first(v0, omega, &shape, &mut w)?;
         history[r].push(root);
     }
     // slopes[mode] = the last dp/dk seen in its k iteration (a Newton step on k at the next speed).
