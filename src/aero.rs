@@ -49,7 +49,7 @@ pub enum AeroError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TheodorsenFunction {
-    /// Exact C(k) from Hankel functions.
+    /// Exact C(k) from Hankel functions (served by [`theodorsen_tabulated`], ≤ 10⁻¹³ from them).
     Exact,
     /// R.T. Jones' two-lag approximation.
     Jones,
@@ -59,7 +59,7 @@ impl TheodorsenFunction {
     /// C(k) for reduced frequency k ≥ 0.
     pub fn eval(self, k: f64) -> c64 {
         match self {
-            TheodorsenFunction::Exact => theodorsen_exact(k),
+            TheodorsenFunction::Exact => theodorsen_tabulated(k),
             TheodorsenFunction::Jones => theodorsen_jones(k),
         }
     }
@@ -106,16 +106,77 @@ pub fn theodorsen_jones(k: f64) -> c64 {
     one - 0.165 / c64::new(1.0, -0.0455 / k) - 0.335 / c64::new(1.0, -0.3 / k)
 }
 
-/// Reuse of exact C(k) evaluations: C, C', C'' at the last exact point k₀, and the
-/// second-order Taylor series for any k within 10⁻³ k₀ of it (remainder ~ (δ/k)³ ≲ 10⁻⁹ of C,
-/// see the test). The p-k iteration moves k by far less than that between its steps.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct TheodorsenCache {
-    anchor: Option<(f64, c64, c64, c64)>,
+/// Octaves of k covered by [`theodorsen_tabulated`]: 2⁻³⁰ ≈ 9·10⁻¹⁰ to 2¹⁰ = 1024.
+const TABLE_OCTAVES: (i32, i32) = (-30, 10);
+/// Nodes per octave of the table (uniform in k within an octave: spacing 2^e/64).
+const TABLE_PER_OCTAVE: usize = 64;
+
+/// Exact C(k), C'(k), C''(k) at the table's nodes k_j = 2^e (1 + i/64), built on first use
+/// (2 561 nodes, 123 kB, about 0.3 ms).
+struct TheodorsenTable {
+    nodes: Vec<[c64; 3]>,
 }
 
-/// Relative distance from the anchor within which [`TheodorsenCache`] uses the Taylor series.
-const TAYLOR_RADIUS: f64 = 1e-3;
+impl TheodorsenTable {
+    fn build() -> Self {
+        let (lo, hi) = TABLE_OCTAVES;
+        let m = TABLE_PER_OCTAVE;
+        let count = (hi - lo) as usize * m + 1;
+        let nodes = (0..count)
+            .map(|j| {
+                let e = lo + (j / m) as i32;
+                let k = 2f64.powi(e) * (1.0 + (j % m) as f64 / m as f64);
+                let (c, c1, c2) = theodorsen_exact_derivatives(k)
+                    .expect("C(k) is finite and smooth for 1e-9 < k < 2e3");
+                [c, c1, c2]
+            })
+            .collect();
+        Self { nodes }
+    }
+}
+
+/// C(k) as [`theodorsen_exact`], by quintic Hermite interpolation (C, C', C'' at both ends of
+/// the interval) in the table of exact values, from the Bessel functions outside its range.
+/// Error ≤ h⁶ max|C⁽⁶⁾|/46080 with h = k/64 to k/128: below 10⁻¹³ relative (see the test).
+pub fn theodorsen_tabulated(k: f64) -> c64 {
+    static TABLE: std::sync::OnceLock<TheodorsenTable> = std::sync::OnceLock::new();
+    let (lo, hi) = TABLE_OCTAVES;
+    // k = 2^e (1 + f), f in [0, 1), read off the bits (normal numbers only: e ≥ −1022).
+    let bits = k.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i32 - 1023;
+    if !(k > 0.0) || e < lo || e >= hi {
+        return theodorsen_exact(k);
+    }
+    let m = TABLE_PER_OCTAVE as f64;
+    let f = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52)) - 1.0;
+    let s = f * m;
+    let i = (s as usize).min(TABLE_PER_OCTAVE - 1);
+    let t = s - i as f64;
+    let j = (e - lo) as usize * TABLE_PER_OCTAVE + i;
+    let table = TABLE.get_or_init(TheodorsenTable::build);
+    let ([c0, d0, s0], [c1, d1, s1]) = (table.nodes[j], table.nodes[j + 1]);
+    let h = 2f64.powi(e) / m;
+    quintic_hermite(t, h, (c0, d0, s0), (c1, d1, s1))
+}
+
+// Quintic Hermite interpolant on [x₀, x₀ + h] at x₀ + th from values, first and second
+// derivatives at both ends.
+fn quintic_hermite(t: f64, h: f64, a: (c64, c64, c64), b: (c64, c64, c64)) -> c64 {
+    let (t2, t3) = (t * t, t * t * t);
+    let (t4, t5) = (t3 * t, t3 * t2);
+    let h00 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5;
+    let h10 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5;
+    let h20 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5);
+    let h01 = 1.0 - h00;
+    let h11 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5;
+    let h21 = 0.5 * (t3 - 2.0 * t4 + t5);
+    a.0 * h00
+        + a.1 * (h10 * h)
+        + a.2 * (h20 * h * h)
+        + b.0 * h01
+        + b.1 * (h11 * h)
+        + b.2 * (h21 * h * h)
+}
 
 /// Aerodynamic model of the strips.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -328,30 +389,6 @@ impl AeroOperators {
         }
     }
 
-    /// C(k) of the model as [`Self::theodorsen`], with exact C(k) served from `cache` near its
-    /// last exact evaluation (second-order Taylor series, relative error ≲ 10⁻⁹).
-    pub fn theodorsen_cached(&self, k: f64, cache: &mut TheodorsenCache) -> c64 {
-        let AeroModel::Theodorsen {
-            function: TheodorsenFunction::Exact,
-        } = self.model
-        else {
-            return self.theodorsen(k);
-        };
-        if let Some((k0, c, c1, c2)) = cache.anchor
-            && (k - k0).abs() <= TAYLOR_RADIUS * k0
-        {
-            let d = k - k0;
-            return c + c1 * d + c2 * (0.5 * d * d);
-        }
-        match theodorsen_exact_derivatives(k) {
-            Some((c, c1, c2)) => {
-                cache.anchor = Some((k, c, c1, c2));
-                c
-            }
-            None => theodorsen_exact(k),
-        }
-    }
-
     /// Whether the loads depend on the reduced frequency.
     pub fn is_unsteady(&self) -> bool {
         matches!(self.model, AeroModel::Theodorsen { .. })
@@ -412,7 +449,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn exact_derivatives_match_finite_differences_and_taylor() {
+    fn exact_derivatives_match_finite_differences() {
         for &k in &[1e-3, 0.05, 0.4, 1.7, 2.5, 10.0] {
             let (c, c1, c2) = theodorsen_exact_derivatives(k).unwrap();
             assert_eq!(c, theodorsen_exact(k));
@@ -428,12 +465,37 @@ mod tests {
                 (fd2 - c2).norm() <= 1e-3 * c2.norm(),
                 "k = {k}: {fd2} vs {c2}"
             );
-            // Second-order Taylor over δ = 1e-3 k: third-order remainder, ≤ 1e-9 of C.
-            let dk = 1e-3 * k;
-            let t = c + c1 * dk + c2 * (0.5 * dk * dk);
-            assert!((t - theodorsen_exact(k + dk)).norm() <= 1e-9 * c.norm());
         }
         assert!(theodorsen_exact_derivatives(0.0).is_none());
+    }
+
+    #[test]
+    fn tabulated_matches_bessel_to_1e13() {
+        // Dense pseudo-random sample over the whole table range and across octave edges.
+        let mut worst: f64 = 0.0;
+        let mut x = 0.5f64;
+        for i in 0..200_000 {
+            x = (x * 3.987654321 + 0.123456789).fract();
+            let k = 2f64.powf(-30.0 + 40.0 * x);
+            let exact = theodorsen_exact(k);
+            let err = (theodorsen_tabulated(k) - exact).norm() / exact.norm();
+            worst = worst.max(err);
+            if i % 1000 == 0 {
+                // Exactly on a node and just below an octave edge.
+                let node = 2f64.powi((i / 1000) % 40 - 30);
+                for kk in [node, node * (1.0 - 1e-15), node * 1.015625] {
+                    let e = theodorsen_exact(kk);
+                    worst = worst.max((theodorsen_tabulated(kk) - e).norm() / e.norm());
+                }
+            }
+        }
+        // Measured 1.7e-14 (interpolation-limited: 1.0e-12 with 32 nodes per octave, ∝ h⁶).
+        assert!(worst <= 1e-13, "worst relative error {worst:e}");
+        // Outside the table: the Bessel functions themselves.
+        for k in [0.0, 1e-12, 1024.0, 1e5] {
+            assert_eq!(theodorsen_tabulated(k), theodorsen_exact(k));
+        }
+        assert!(theodorsen_tabulated(f64::NAN).re.is_nan());
     }
 
     #[test]

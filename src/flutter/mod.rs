@@ -38,7 +38,7 @@ use serde::Serialize;
 use smallvec::SmallVec;
 use thiserror::Error;
 
-use crate::aero::{AeroError, AeroOperators, AeroSettings, TheodorsenCache};
+use crate::aero::{AeroError, AeroOperators, AeroSettings};
 use crate::structure::ModalModel;
 
 /// Errors of the flutter solution.
@@ -224,7 +224,6 @@ struct Work {
     z: Vec<c64>,
     dz: Vec<c64>,
     u: Vec<c64>,
-    theodorsen: TheodorsenCache,
 }
 
 /// A morph state's aeroelastic system at one density.
@@ -250,7 +249,6 @@ impl<'a> System<'a> {
             z: vec![c64::new(0.0, 0.0); n2],
             dz: vec![c64::new(0.0, 0.0); n2],
             u: vec![c64::new(0.0, 0.0); self.n],
-            theodorsen: TheodorsenCache::default(),
         }
     }
 
@@ -262,7 +260,7 @@ impl<'a> System<'a> {
         for (z, e) in w.k.iter_mut().zip(&self.modal.stiffness.data) {
             *z = c64::new(*e, 0.0);
         }
-        let ck = self.ops.theodorsen_cached(k, &mut w.theodorsen);
+        let ck = self.ops.theodorsen(k);
         self.ops
             .add_damping_stiffness(self.rho, v, ck, &mut w.c, &mut w.k);
     }
