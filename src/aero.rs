@@ -309,6 +309,31 @@ pub struct AeroSettings {
     pub time: Option<f64>,
 }
 
+/// ρ-scaled aerodynamic damping and stiffness at one speed, split by their dependence on
+/// C(k): ρB_a = `damping` + C(k)·`damping_circ`, ρK_a = C(k)·`stiffness_circ` (row-major n × n).
+#[derive(Debug, Clone, Default)]
+pub struct SpeedOperators {
+    /// The part of ρB_a without C(k) (apparent damping or quasi-steady pitch damping).
+    pub damping: Vec<f64>,
+    /// The part of ρB_a multiplied by C(k) (circulatory, from the downwash rate).
+    pub damping_circ: Vec<f64>,
+    /// ρK_a per C(k) (circulatory, from the pitch angle).
+    pub stiffness_circ: Vec<f64>,
+}
+
+impl SpeedOperators {
+    /// c += ρB_a, kk += ρK_a with C(k) = `ck`.
+    pub fn add(&self, ck: c64, c: &mut [c64], kk: &mut [c64]) {
+        let damping = self.damping.iter().zip(&self.damping_circ);
+        for (ci, (&d, &dc)) in c.iter_mut().zip(damping) {
+            *ci += c64::new(d + ck.re * dc, ck.im * dc);
+        }
+        for (ki, &kc) in kk.iter_mut().zip(&self.stiffness_circ) {
+            *ki += ck * kc;
+        }
+    }
+}
+
 /// Constant aerodynamic operator matrices of one state (per unit density), combined per
 /// speed and reduced frequency by [`AeroOperators::add_to`].
 #[derive(Debug, Clone)]
@@ -404,7 +429,9 @@ impl AeroOperators {
     /// stays continuous as k → 0 (C → 1) and heavily damped roots keep a consistent k.
     pub fn add_to(&self, rho: f64, v: f64, ck: c64, m: &mut [f64], c: &mut [c64], kk: &mut [c64]) {
         self.add_mass(rho, m);
-        self.add_damping_stiffness(rho, v, ck, c, kk);
+        let mut at = SpeedOperators::default();
+        self.speed_operators(rho, v, &mut at);
+        at.add(ck, c, kk);
     }
 
     /// The mass part of [`Self::add_to`]: m += ρM_a (independent of V and k).
@@ -416,26 +443,22 @@ impl AeroOperators {
         }
     }
 
-    /// The damping and stiffness part of [`Self::add_to`]: c += ρB_a(V, k), kk += ρK_a(V, k).
-    pub fn add_damping_stiffness(&self, rho: f64, v: f64, ck: c64, c: &mut [c64], kk: &mut [c64]) {
+    /// The damping and stiffness operators of [`Self::add_to`] at speed V, into `out` (its buffers are
+    /// reused): ρB_a = ρV(B_nc + C b S_w), ρK_a = C ρV² b R_Ψ (Theodorsen);
+    /// ρB_a = ρV(b R_Φ + B_qs), ρK_a = ρV² b R_Ψ (quasi-steady, C ≡ 1).
+    pub fn speed_operators(&self, rho: f64, v: f64, out: &mut SpeedOperators) {
         let b = self.b;
-        let n2 = c.len().min(kk.len());
-        match self.model {
-            AeroModel::QuasiSteady { .. } => {
-                let (sk, sc) = (rho * v * v * b, rho * v * b);
-                for i in 0..n2 {
-                    kk[i] += sk * self.r_psi.data[i];
-                    c[i] += sc * self.r_phi.data[i] + rho * v * self.b_qs.data[i];
-                }
-            }
-            AeroModel::Theodorsen { .. } => {
-                let (sk, sc) = (ck * (rho * v * v * b), ck * (rho * v * b));
-                for i in 0..n2 {
-                    kk[i] += sk * self.r_psi.data[i];
-                    c[i] += sc * self.s_w.data[i] + rho * v * self.b_nc.data[i];
-                }
-            }
-        }
+        let (real, circ) = match self.model {
+            AeroModel::QuasiSteady { .. } => (&self.b_qs, &self.r_phi),
+            AeroModel::Theodorsen { .. } => (&self.b_nc, &self.s_w),
+        };
+        let scaled = |m: &Matrix, s: f64, out: &mut Vec<f64>| {
+            out.clear();
+            out.extend(m.data.iter().map(|x| s * x));
+        };
+        scaled(real, rho * v, &mut out.damping);
+        scaled(circ, rho * v * b, &mut out.damping_circ);
+        scaled(&self.r_psi, rho * v * v * b, &mut out.stiffness_circ);
     }
 
     /// The static aerodynamic stiffness per ρV² (k = 0, C = 1): b R_Ψ, same for both models.

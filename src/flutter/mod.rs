@@ -38,7 +38,7 @@ use serde::Serialize;
 use smallvec::SmallVec;
 use thiserror::Error;
 
-use crate::aero::{AeroError, AeroOperators, AeroSettings};
+use crate::aero::{AeroError, AeroOperators, AeroSettings, SpeedOperators};
 use crate::structure::ModalModel;
 
 /// Errors of the flutter solution.
@@ -224,6 +224,9 @@ struct Work {
     z: Vec<c64>,
     dz: Vec<c64>,
     u: Vec<c64>,
+    // The speed whose aerodynamic operators `at_speed` holds (NaN: none yet).
+    speed: f64,
+    at_speed: SpeedOperators,
 }
 
 /// A morph state's aeroelastic system at one density.
@@ -249,20 +252,28 @@ impl<'a> System<'a> {
             z: vec![c64::new(0.0, 0.0); n2],
             dz: vec![c64::new(0.0, 0.0); n2],
             u: vec![c64::new(0.0, 0.0); self.n],
+            speed: f64::NAN,
+            at_speed: SpeedOperators::default(),
         }
     }
 
-    // C = D + ρB_a, K = E + ρK_a at (V, k); M = A + ρM_a is set once by `work`.
+    // C = D + ρB_a, K = E + ρK_a at (V, k); M = A + ρM_a is set once by `work`, the
+    // speed's operators once per speed.
     fn build(&self, v: f64, k: f64, w: &mut Work) {
-        for (z, d) in w.c.iter_mut().zip(&self.modal.damping.data) {
-            *z = c64::new(*d, 0.0);
-        }
-        for (z, e) in w.k.iter_mut().zip(&self.modal.stiffness.data) {
-            *z = c64::new(*e, 0.0);
+        if w.speed != v {
+            self.ops.speed_operators(self.rho, v, &mut w.at_speed);
+            w.speed = v;
         }
         let ck = self.ops.theodorsen(k);
-        self.ops
-            .add_damping_stiffness(self.rho, v, ck, &mut w.c, &mut w.k);
+        let at = &w.at_speed;
+        let damping = self.modal.damping.data.iter().zip(&at.damping);
+        for ((z, (&d, &da)), &dc) in w.c.iter_mut().zip(damping).zip(&at.damping_circ) {
+            *z = c64::new(d + da + ck.re * dc, ck.im * dc);
+        }
+        let stiffness = self.modal.stiffness.data.iter().zip(&at.stiffness_circ);
+        for (z, (&e, &kc)) in w.k.iter_mut().zip(stiffness) {
+            *z = c64::new(e + ck.re * kc, ck.im * kc);
+        }
     }
 
     // k = |Im p| b/V (0 for a real root).
