@@ -454,7 +454,7 @@ impl<'a> Pipeline<'a> {
         for cmd in cmds {
             let is_solver = cmd.app == case.names.steady_solver.app
                 || cmd.app == case.names.unsteady_solver.app;
-            let f = ctx.run_job(&self.job(ctx, &cmd, is_solver.then_some(end)))?;
+            let f = ctx.run_job(&self.job(ctx, &cmd, is_solver.then_some((start, end))))?;
             if is_solver {
                 last = f.last_time;
             }
@@ -488,7 +488,13 @@ impl<'a> Pipeline<'a> {
 
     /// A supervised job for one OpenFOAM command, in the caller's environment plus what the
     /// installation needs.
-    fn job(&self, ctx: &StageContext, cmd: &crate::foam::FoamCommand, end: Option<f64>) -> Job {
+    /// `span`: the simulated (start, end) times of a solver, for progress.
+    fn job(
+        &self,
+        ctx: &StageContext,
+        cmd: &crate::foam::FoamCommand,
+        span: Option<(f64, f64)>,
+    ) -> Job {
         let args: Vec<&str> = cmd.args.iter().map(String::as_str).collect();
         let mut job = Job::new(&cmd.app, &args, &cmd.cwd, &ctx.log_dir);
         job.env = std::env::vars().collect();
@@ -498,8 +504,8 @@ impl<'a> Pipeline<'a> {
         job = job
             .label(&format!("{}/{}", ctx.name, cmd.app))
             .mpi(cmd.ranks as usize);
-        if let Some(t) = end {
-            job = job.end_time(t);
+        if let Some((start, end)) = span {
+            job = job.start_time(start).end_time(end);
         }
         job
     }

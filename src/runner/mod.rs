@@ -69,6 +69,8 @@ pub struct Job {
     pub log_dir: PathBuf,
     /// Log name stem, usually the application name.
     pub app: String,
+    /// Simulated start time (0 unless set), for the progress percentage.
+    pub start_time: f64,
     /// Simulated end time, for progress and ETA.
     pub end_time: Option<f64>,
     pub graceful: GracefulTarget,
@@ -90,6 +92,7 @@ impl Job {
             cwd: cwd.to_path_buf(),
             log_dir: log_dir.to_path_buf(),
             app,
+            start_time: 0.0,
             end_time: None,
             graceful: GracefulTarget::Group,
             cores: 1,
@@ -120,6 +123,12 @@ impl Job {
 
     pub fn end_time(mut self, t: f64) -> Self {
         self.end_time = Some(t);
+        self
+    }
+
+    /// The simulated time the solver's stage starts from (progress counts from it).
+    pub fn start_time(mut self, t: f64) -> Self {
+        self.start_time = t;
         self
     }
 
@@ -481,7 +490,7 @@ pub async fn supervise(
         });
     }
 
-    let mut tracker = sup.progress.track(&job.label, job.end_time);
+    let mut tracker = sup.progress.track(&job.label, job.start_time, job.end_time);
     let mut tick = tokio::time::interval(sup.progress.tick());
     tick.tick().await;
     let mut phase = Phase::Running;

@@ -58,6 +58,11 @@ pub fn eta_seconds(t0: f64, t: f64, elapsed: f64, end: f64) -> Option<f64> {
     (rate > 0.0 && elapsed > 0.0 && rate.is_finite()).then(|| ((end - t) / rate).max(0.0))
 }
 
+// Fraction of [start, end] reached at t, clamped to [0, 1].
+fn fraction(t: f64, start: f64, end: f64) -> f64 {
+    ((t - start) / (end - start)).clamp(0.0, 1.0)
+}
+
 /// `1:02:03`, `2:03` or `45s`.
 pub fn format_duration(secs: f64) -> String {
     let s = secs.round().max(0.0) as u64;
@@ -68,15 +73,19 @@ pub fn format_duration(secs: f64) -> String {
     }
 }
 
-/// One progress summary: `t = 0.12 / 0.8 (15.0 %), 41.2 steps/s, ETA 17s`.
+/// One progress summary: `t = 0.12 / 0.8 (15.0 %), 41.2 steps/s, ETA 17s`; the percentage
+/// is of the stage's own span of simulated time, from `start` to `end`.
 pub fn summary(
     t: Option<f64>,
+    start: f64,
     end: Option<f64>,
     steps_per_s: Option<f64>,
     eta: Option<f64>,
 ) -> String {
     let mut s = match (t, end) {
-        (Some(t), Some(e)) if e > 0.0 => format!("t = {t} / {e} ({:.1} %)", 100.0 * t / e),
+        (Some(t), Some(e)) if e > start => {
+            format!("t = {t} / {e} ({:.1} %)", 100.0 * fraction(t, start, e))
+        }
         (Some(t), _) => format!("t = {t}"),
         (None, _) => "starting".to_string(),
     };
@@ -133,8 +142,8 @@ impl ProgressHub {
         }
     }
 
-    /// Start tracking one solver.
-    pub fn track(&self, label: &str, end: Option<f64>) -> Tracker {
+    /// Start tracking one solver that runs from simulated time `start` to `end`.
+    pub fn track(&self, label: &str, start: f64, end: Option<f64>) -> Tracker {
         let bar = match self {
             ProgressHub::Bars(mp) => {
                 let bar = mp.add(ProgressBar::new(1000));
@@ -156,6 +165,7 @@ impl ProgressHub {
         };
         Tracker {
             label: label.to_string(),
+            start,
             end,
             bar,
             plain: matches!(self, ProgressHub::Plain { .. }),
@@ -168,6 +178,7 @@ impl ProgressHub {
 #[derive(Debug)]
 pub struct Tracker {
     label: String,
+    start: f64,
     end: Option<f64>,
     bar: Option<ProgressBar>,
     plain: bool,
@@ -195,11 +206,11 @@ impl Tracker {
             _ => (None, None),
         };
         if let (Some(bar), Some(t), Some(e)) = (&self.bar, t, self.end)
-            && e > 0.0
+            && e > self.start
         {
-            bar.set_position((1000.0 * (t / e).clamp(0.0, 1.0)) as u64);
+            bar.set_position((1000.0 * fraction(t, self.start, e)) as u64);
         }
-        summary(t, self.end, rate, eta)
+        summary(t, self.start, self.end, rate, eta)
     }
 
     /// Show the current state (bar message, or a plain line on stderr).
@@ -238,16 +249,21 @@ mod tests {
     #[test]
     fn summary_line() {
         assert_eq!(
-            summary(Some(0.2), Some(0.8), Some(40.0), Some(15.0)),
+            summary(Some(0.2), 0.0, Some(0.8), Some(40.0), Some(15.0)),
             "t = 0.2 / 0.8 (25.0 %), 40.0 steps/s, ETA 15s"
         );
-        assert_eq!(summary(None, Some(0.8), None, None), "starting");
+        assert_eq!(summary(None, 0.0, Some(0.8), None, None), "starting");
+        // A stage that starts later (settling from 0.8 to 3.0) counts from its own start.
+        assert_eq!(
+            summary(Some(1.35), 0.8, Some(3.0), None, None),
+            "t = 1.35 / 3 (25.0 %)"
+        );
     }
 
     #[test]
     fn tracker_reports_fraction_of_end_time() {
         let live = Live::default();
-        let mut t = ProgressHub::Off.track("morph/pimpleFoam", Some(0.8));
+        let mut t = ProgressHub::Off.track("morph/pimpleFoam", 0.0, Some(0.8));
         assert_eq!(t.sample(&live), "starting");
         live.step(0.2);
         assert_eq!(t.sample(&live), "t = 0.2 / 0.8 (25.0 %)");
