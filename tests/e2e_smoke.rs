@@ -700,6 +700,11 @@ fn sigkill_mid_morph_then_resume_matches_uninterrupted_run() {
 /// cancellation: non-zero exit, a message saying it was cancelled, no solver left behind.
 /// Returns the scratch directory and the work directory.
 fn interrupted_morph(tag: &str) -> (tempfile::TempDir, PathBuf) {
+    stopped_morph(tag, libc::SIGINT)
+}
+
+/// [`interrupted_morph`] with any of the signals that cancel a run (SIGINT, SIGTERM, SIGUSR1).
+fn stopped_morph(tag: &str, signal: libc::c_int) -> (tempfile::TempDir, PathBuf) {
     let d = scratch(tag);
     let work = reference_copy(d.path());
     forget_morph_progress(&work);
@@ -716,11 +721,11 @@ fn interrupted_morph(tag: &str) -> (tempfile::TempDir, PathBuf) {
     );
     let pid = i32::try_from(child.id()).unwrap();
     // SAFETY: plain kill(2) on our own child.
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    assert_eq!(unsafe { libc::kill(pid, signal) }, 0);
     let st = wait_child(&mut child, Duration::from_secs(60));
     let stderr = std::fs::read_to_string(&err_path).unwrap();
     let stdout = std::fs::read_to_string(&out_path).unwrap();
-    eprintln!("SIGINT at morph t = {t}; {st}");
+    eprintln!("signal {signal} at morph t = {t}; {st}");
     assert!(!st.success(), "{stdout}\n{stderr}");
     assert!(
         stderr.contains("stage morph cancelled"),
@@ -744,7 +749,23 @@ fn ctrl_c_mid_morph_leaves_no_solver_behind() {
         return;
     }
     let (_d, work) = interrupted_morph("sigint");
-    // The solver wrote the time it stopped at (stopAtWriteNowSignal) before it ended.
+    assert_stop_time_written(&work);
+}
+
+/// A batch scheduler's warning before the time limit (Slurm `--signal=B:USR1@300`) stops the
+/// run as Ctrl-C does: the solver writes its current time, the stage is recorded cancelled
+/// (so the resubmitted job resumes it), no solver is left.
+#[test]
+fn sigusr1_from_a_batch_scheduler_stops_like_ctrl_c() {
+    if !have_openfoam() {
+        return;
+    }
+    let (_d, work) = stopped_morph("sigusr1", libc::SIGUSR1);
+    assert_stop_time_written(&work);
+}
+
+// The solver wrote the time it stopped at (stopAtWriteNowSignal) before it ended.
+fn assert_stop_time_written(work: &Path) {
     let times: Vec<f64> = std::fs::read_dir(work.join("case/unsteady"))
         .unwrap()
         .flatten()

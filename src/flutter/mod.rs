@@ -632,7 +632,8 @@ impl<'a> System<'a> {
     }
 
     // Newton step k − g/g' on g(k) = Im p(k)·b/V − k (g = k_new − k) with dp/dk = `slope`;
-    // None when g' is near zero or the step leaves [0, 2k] (then the secant takes over).
+    // None when g' is near zero, k would turn negative or move by more than 1 % (a stale
+    // slope far from the root); the secant takes over then.
     fn k_newton(&self, v: f64, k: f64, k_new: f64, slope: c64) -> Option<(f64, c64)> {
         let dg = slope.im * self.b / v - 1.0;
         if !(dg.abs() > 1e-3) {

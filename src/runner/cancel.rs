@@ -61,25 +61,28 @@ impl CancelToken {
     }
 }
 
-/// Cancel `token` on Ctrl-C (SIGINT) or SIGTERM; a second signal escalates. Must be called
-/// inside a tokio runtime; the returned task runs until the runtime ends.
+/// Cancel `token` on Ctrl-C (SIGINT), SIGTERM or SIGUSR1 (the warning a batch scheduler sends
+/// before a time limit, e.g. Slurm's `--signal=B:USR1@300`); a second signal escalates. Must be
+/// called inside a tokio runtime; the returned task runs until the runtime ends.
 pub fn cancel_on_signals(token: CancelToken) -> std::io::Result<tokio::task::JoinHandle<()>> {
     use tokio::signal::unix::{SignalKind, signal};
     let mut int = signal(SignalKind::interrupt())?;
     let mut term = signal(SignalKind::terminate())?;
+    let mut usr1 = signal(SignalKind::user_defined1())?;
     Ok(tokio::spawn(async move {
         loop {
-            tokio::select! {
-                _ = int.recv() => {},
-                _ = term.recv() => {},
-            }
+            let name = tokio::select! {
+                _ = int.recv() => "interrupted",
+                _ = term.recv() => "SIGTERM",
+                _ = usr1.recv() => "SIGUSR1",
+            };
             if !token.is_cancelled() {
                 eprintln!(
-                    "pipeline: interrupted; asking the solvers to write and stop \
-                     (interrupt again to terminate them now)"
+                    "pipeline: {name}; asking the solvers to write and stop \
+                     (signal again to terminate them now)"
                 );
             } else if !token.is_escalated() {
-                eprintln!("pipeline: interrupted again; terminating the solvers");
+                eprintln!("pipeline: {name} again; terminating the solvers");
             }
             token.cancel();
         }
