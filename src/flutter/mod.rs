@@ -476,14 +476,7 @@ impl<'a> System<'a> {
             self.fill_z(p, w);
             let d = linalg::newton_step(&mut w.z, &mut w.dz, n).unwrap_or(c64::new(0.0, 0.0));
             p -= d;
-            // A nearly real root slightly below the axis is the k → 0 limit of a real root: put it
-            // on the axis (k = 0 then makes the matrices real); a root far below is rejected.
-            if !(p.re.is_finite() && p.im.is_finite())
-                || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
-            {
-                return None;
-            }
-            p.im = p.im.max(0.0);
+            p = onto_upper_half_plane(p)?;
             let k_new = self.k_of(p, v);
             let small_step = d.norm_sqr() <= 1e-22 * p.norm_sqr();
             if small_step && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
@@ -590,14 +583,7 @@ impl<'a> System<'a> {
                 c64::new(0.0, 0.0)
             };
             p -= d;
-            // A nearly real root slightly below the axis is the k → 0 limit of a real root: put it
-            // on the axis (k = 0 then makes the matrices real); a root far below is rejected.
-            if !(p.re.is_finite() && p.im.is_finite())
-                || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
-            {
-                return None;
-            }
-            p.im = p.im.max(0.0);
+            p = onto_upper_half_plane(p)?;
             let k_new = self.k_of(p, v);
             let dn = d.norm_sqr();
             // Quadratic convergence: after a step of relative size 1e-6 the error is ~1e-12.
@@ -707,6 +693,17 @@ impl<'a> System<'a> {
         let m: SmallVec<[f64; 64]> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
         linalg::det_real(&m, self.n)
     }
+}
+
+// A root of Z(p) = p²M + pC + K is kept with Im p ≥ 0: one slightly below the real axis is
+// the k → 0 limit of a real root and is put on the axis (k = 0 then makes the matrices real);
+// one far below, or not finite, is rejected (None).
+fn onto_upper_half_plane(p: c64) -> Option<c64> {
+    if !(p.re.is_finite() && p.im.is_finite()) || (p.im < 0.0 && p.im * p.im > 1e-6 * p.norm_sqr())
+    {
+        return None;
+    }
+    Some(c64::new(p.re, p.im.max(0.0)))
 }
 
 // The root whose eigenvector best matches `reference` (MAC; within 10⁻³ the one nearest
