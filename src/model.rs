@@ -51,19 +51,14 @@ pub fn telescopic(w: &spec::TelescopicWingSpec) -> Result<TelescopicWing, Struct
             youngs_modulus: e,
             shear_modulus: g,
         },
-        // One given, the other from the material (validation guarantees the modulus).
+        // One given, the other from the box and its modulus. Validation makes sure that
+        // modulus is there; a missing one would read as NaN and fail the positivity check of
+        // `TelescopicWing::combined_stiffness` ("EI must be positive and finite, got NaN").
         (ei, gj, e, g) => {
-            let from_box = TelescopicWing {
-                stiffness: TelescopicStiffness::Material {
-                    youngs_modulus: e.unwrap_or(1.0),
-                    shear_modulus: g.unwrap_or(1.0),
-                },
-                ..base_telescopic(w, box_section)
-            }
-            .combined_stiffness()?;
+            let props = box_section.properties()?;
             TelescopicStiffness::Direct {
-                ei: ei.unwrap_or(from_box.0),
-                gj: gj.unwrap_or(from_box.1),
+                ei: ei.unwrap_or_else(|| e.unwrap_or(f64::NAN) * props.i_combined),
+                gj: gj.unwrap_or_else(|| g.unwrap_or(f64::NAN) * props.j_combined),
             }
         }
     };
@@ -212,5 +207,51 @@ pub fn solver_settings(spec: &Spec) -> SolverSettings {
         k_tolerance: spec.flutter.k_tolerance.unwrap_or(d.k_tolerance),
         max_iterations: spec.flutter.max_iterations.unwrap_or(d.max_iterations),
         ..d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    // The section-4 pipeline with the given `ei`/`gj` lines replaced by `lines`.
+    fn telescopic_with(lines: &str) -> TelescopicWing {
+        let text = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/thin_airfoil_sweep.yaml"),
+        )
+        .unwrap()
+        .replace(
+            "    ei: 80000.0              # N m^2, Table 1 (section II, both beams)\n    gj: 6570.8               # N m^2, Table 1\n",
+            lines,
+        );
+        let spec = Spec::parse(&text, Path::new("test.yaml")).unwrap();
+        let WingSpec::Telescopic(w) = &spec.wing else {
+            panic!("not telescopic")
+        };
+        telescopic(w).unwrap()
+    }
+
+    #[test]
+    fn a_given_stiffness_wins_and_the_other_comes_from_the_box_and_its_modulus() {
+        let from_box = telescopic_with("").combined_stiffness().unwrap();
+        let props = BoxSection {
+            breadth: 0.2,
+            depth: 0.03,
+            thickness: 0.0038,
+        }
+        .properties()
+        .unwrap();
+        // E I and G J of the combined section (eq. 8-9) with the box's moduli.
+        assert!((from_box.0 - 200.0e9 * props.i_combined).abs() <= 1e-9 * from_box.0);
+        assert!((from_box.1 - 5.0e9 * props.j_combined).abs() <= 1e-9 * from_box.1);
+        let ei_given = telescopic_with("    ei: 80000.0\n")
+            .combined_stiffness()
+            .unwrap();
+        assert_eq!(ei_given, (80000.0, from_box.1));
+        let gj_given = telescopic_with("    gj: 6570.8\n")
+            .combined_stiffness()
+            .unwrap();
+        assert_eq!(gj_given, (from_box.0, 6570.8));
     }
 }
