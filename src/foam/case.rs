@@ -1032,8 +1032,9 @@ fn time_dir_at(case_dir: &Path, t: f64) -> Result<Option<PathBuf>, CaseError> {
 }
 
 /// Remove every time directory later than `t` (in the case and its `processor*` directories)
-/// and the function-object output segments that started after `t`, so a stage restarted
-/// from `t` leaves no trace of an earlier run beyond it.
+/// and the function-object output segments that started at or after `t` (a segment is named
+/// by the start time of the run that wrote it, and the run restarted from `t` writes its own),
+/// so a stage restarted from `t` leaves no trace of an earlier run beyond it.
 pub fn remove_times_after(case_dir: &Path, t: f64) -> Result<Vec<PathBuf>, CaseError> {
     let mut removed = Vec::new();
     let mut roots = vec![case_dir.to_path_buf()];
@@ -1053,7 +1054,7 @@ pub fn remove_times_after(case_dir: &Path, t: f64) -> Result<Vec<PathBuf>, CaseE
         for fo in std::fs::read_dir(&pp).map_err(io(&pp))?.flatten() {
             if fo.path().is_dir() {
                 for (x, name) in time_dirs(&fo.path())? {
-                    if x >= t - 1e-9 * t.abs().max(1.0) && (t > 0.0 || later(x)) {
+                    if x >= t - 1e-9 * t.abs().max(1.0) {
                         let dir = fo.path().join(name);
                         std::fs::remove_dir_all(&dir).map_err(io(&dir))?;
                         removed.push(dir);
@@ -1402,6 +1403,51 @@ mod tests {
         assert_eq!(
             latest_complete_time(&d.path().join("none"), &["U"]).unwrap(),
             None
+        );
+    }
+
+    #[test]
+    fn rewind_keeps_the_last_complete_on_grid_time_and_drops_later_runs() {
+        let d = tempfile::tempdir().unwrap();
+        let good = "FoamFile\n{\n}\ninternalField uniform 0;\nboundaryField\n{\n}\n";
+        // A morph from 0 written every 0.01, stopped off-grid at 0.025 by a graceful stop,
+        // then a first resume from 0.02 that wrote 0.03 and was killed while writing 0.04.
+        for t in ["0", "0.01", "0.02", "0.025", "0.03", "0.04"] {
+            std::fs::create_dir_all(d.path().join(t)).unwrap();
+            std::fs::write(d.path().join(t).join("U"), good).unwrap();
+        }
+        std::fs::write(d.path().join("0.04/U"), &good[..good.len() - 3]).unwrap();
+        for seg in ["0", "0.02"] {
+            std::fs::create_dir_all(d.path().join("postProcessing/forces").join(seg)).unwrap();
+        }
+        let (from, removed) = rewind_to_write_grid(d.path(), &["U"], 0.0, 0.01).unwrap();
+        assert_eq!(from, 0.03);
+        assert_eq!(removed, vec![d.path().join("0.04")]);
+        // Resuming from 0.02 instead (0.03 lost too): the run that started at 0.02 goes with it,
+        // its own segment included; the first run's segment stays.
+        std::fs::remove_dir_all(d.path().join("0.03")).unwrap();
+        let (from, removed) = rewind_to_write_grid(d.path(), &["U"], 0.0, 0.01).unwrap();
+        assert_eq!(from, 0.02);
+        assert_eq!(
+            removed,
+            vec![
+                d.path().join("0.025"),
+                d.path().join("postProcessing/forces/0.02")
+            ]
+        );
+        assert!(d.path().join("postProcessing/forces/0").is_dir());
+        // Nothing complete after the start (killed during the first write): back to the
+        // start, and the first run's segment goes too (the rerun from 0 writes its own).
+        std::fs::write(d.path().join("0.01/U"), &good[..good.len() - 3]).unwrap();
+        std::fs::remove_dir_all(d.path().join("0.02")).unwrap();
+        let (from, removed) = rewind_to_write_grid(d.path(), &["U"], 0.0, 0.01).unwrap();
+        assert_eq!(from, 0.0);
+        assert_eq!(
+            removed,
+            vec![
+                d.path().join("0.01"),
+                d.path().join("postProcessing/forces/0")
+            ]
         );
     }
 }
