@@ -57,6 +57,7 @@ fn main() {
     let repeats = 5;
     let mut best_single = f64::INFINITY;
     let mut best_cpu = f64::INFINITY;
+    let mut first_cpu = None;
     let mut summary = Vec::new();
     for _ in 0..repeats {
         let t = Instant::now();
@@ -67,7 +68,9 @@ fn main() {
             .map(|s| solve_state(&s.modal, &s.aero, &flight, &settings))
             .collect();
         best_single = best_single.min(t.elapsed().as_secs_f64());
-        best_cpu = best_cpu.min(thread_cpu_seconds() - cpu);
+        let used = thread_cpu_seconds() - cpu;
+        first_cpu.get_or_insert(used);
+        best_cpu = best_cpu.min(used);
         summary = results;
     }
     let mut best_par = f64::INFINITY;
@@ -89,6 +92,10 @@ fn main() {
         best_single / points as f64 * 1e6
     );
     println!("  single thread CPU time: {best_cpu:.4} s (wall time includes waiting for a core)");
+    println!(
+        "  first run, cold (C(k) table built, caches empty): {:.4} s CPU",
+        first_cpu.unwrap_or(f64::NAN)
+    );
     println!(
         "  parallel ({} threads): {:.4} s",
         std::thread::available_parallelism().map_or(1, |n| n.get()),
