@@ -201,11 +201,12 @@ pub struct StateResult {
     pub fallbacks: usize,
 }
 
-#[derive(Clone, Debug)]
+// A mode's root at one speed; its eigenvector is written by the solvers into a slot the
+// caller owns (a mode's vectors at all speeds live in one flat array, no allocation per point).
+#[derive(Clone, Copy, Debug)]
 struct Root {
     p: c64,
     k: f64,
-    vec: Vec<c64>,
     converged: bool,
 }
 
@@ -215,6 +216,43 @@ impl Root {
         let m = self.p.norm();
         if m > 0.0 { -self.p.re / m } else { 0.0 }
     }
+}
+
+// One mode's roots over the speeds so far and its eigenvectors at every speed (flat, n each).
+struct Track {
+    roots: Vec<Root>,
+    vectors: Vec<c64>,
+    n: usize,
+}
+
+impl Track {
+    fn new(n: usize, speeds: usize) -> Self {
+        Self {
+            roots: Vec::with_capacity(speeds),
+            vectors: vec![c64::new(0.0, 0.0); n * speeds],
+            n,
+        }
+    }
+
+    // The eigenvector at speed index j.
+    fn vector(&self, j: usize) -> &[c64] {
+        &self.vectors[j * self.n..(j + 1) * self.n]
+    }
+
+    // The eigenvector at speed j − 1 (empty for j = 0) and the slot for speed j's.
+    fn previous_and_slot(&mut self, j: usize) -> (&[c64], &mut [c64]) {
+        let n = self.n;
+        let (done, rest) = self.vectors.split_at_mut(j * n);
+        (&done[done.len().saturating_sub(n)..], &mut rest[..n])
+    }
+}
+
+// What a continuation step of one mode reads and writes: the eigenvector at the previous speed
+// (start vector and MAC reference), the slot for the new one, and the mode's remembered dp/dk.
+struct ModeIo<'a> {
+    previous: &'a [c64],
+    out: &'a mut [c64],
+    slope: &'a mut Option<c64>,
 }
 
 struct Work {
@@ -342,6 +380,7 @@ impl<'a> System<'a> {
         k_start: f64,
         reference: &[c64],
         p_ref: c64,
+        out: &mut [c64],
         w: &mut Work,
     ) -> Result<Root, FlutterError> {
         let mut k = k_start;
@@ -356,13 +395,13 @@ impl<'a> System<'a> {
                     reason: "no eigenvalue with Im p ≥ 0".into(),
                 });
             };
-            let (p, q) = roots[idx].clone();
-            let k_new = self.k_of(p, v);
+            let (p, q) = &roots[idx];
+            let (p, k_new) = (*p, self.k_of(*p, v));
             let done = !self.ops.is_unsteady() || self.k_close(k_new, k);
+            out.copy_from_slice(q);
             best = Some(Root {
                 p,
                 k: k_new,
-                vec: q,
                 converged: done,
             });
             if done {
@@ -384,6 +423,7 @@ impl<'a> System<'a> {
         v: f64,
         omega: f64,
         shape: &[c64],
+        out: &mut [c64],
         w: &mut Work,
     ) -> Result<Root, FlutterError> {
         let (k0, p_ref) = (omega * self.b / v, c64::new(0.0, omega));
@@ -393,18 +433,30 @@ impl<'a> System<'a> {
             if let Some(idx) = pick_by_mac(&roots, shape, p_ref) {
                 let (p, q) = &roots[idx];
                 let k = self.k_of(*p, v);
-                if let Some(r) = self.solve_inverse_iteration(v, *p, k, q, &mut None, w)
-                    && linalg::mac(&r.vec, q) >= self.settings.mac_threshold
+                let mut io = ModeIo {
+                    previous: q,
+                    out: &mut *out,
+                    slope: &mut None,
+                };
+                if let Some(r) = self.solve_inverse_iteration(v, *p, k, &mut io, w)
+                    && linalg::mac(out, q) >= self.settings.mac_threshold
                 {
                     return Ok(r);
                 }
             }
         }
-        self.solve_full(v, k0, shape, p_ref, w)
+        self.solve_full(v, k0, shape, p_ref, out, w)
     }
 
     // Newton on det Z(p) inside the k iteration; None when it fails (caller falls back).
-    fn solve_newton(&self, v: f64, p0: c64, k0: f64, w: &mut Work) -> Option<Root> {
+    fn solve_newton(
+        &self,
+        v: f64,
+        p0: c64,
+        k0: f64,
+        out: &mut [c64],
+        w: &mut Work,
+    ) -> Option<Root> {
         let n = self.n;
         let mut p = p0;
         let mut k = k0;
@@ -446,12 +498,10 @@ impl<'a> System<'a> {
             let k_new = self.k_of(p, v);
             if !self.ops.is_unsteady() || self.k_close(k_new, k) {
                 self.fill_z(p, w);
-                let mut vec = vec![c64::new(0.0, 0.0); n];
-                linalg::null_vector(&mut w.z, n, &mut vec);
+                linalg::null_vector(&mut w.z, n, out);
                 return Some(Root {
                     p,
                     k: k_new,
-                    vec,
                     converged: true,
                 });
             }
@@ -462,7 +512,14 @@ impl<'a> System<'a> {
 
     // Simultaneous iteration: one Newton step on det Z(p; k) per update k ← Im(p)·b/V. With a
     // good predictor both settle in a few steps; None when it does not (caller falls back).
-    fn solve_newton_joint(&self, v: f64, p0: c64, k0: f64, w: &mut Work) -> Option<Root> {
+    fn solve_newton_joint(
+        &self,
+        v: f64,
+        p0: c64,
+        k0: f64,
+        out: &mut [c64],
+        w: &mut Work,
+    ) -> Option<Root> {
         let n = self.n;
         let mut p = p0;
         let mut k = k0;
@@ -480,13 +537,11 @@ impl<'a> System<'a> {
             let k_new = self.k_of(p, v);
             let small_step = d.norm_sqr() <= 1e-22 * p.norm_sqr();
             if small_step && (!self.ops.is_unsteady() || self.k_close(k_new, k)) {
-                let mut vec = vec![c64::new(0.0, 0.0); n];
                 self.fill_z(p, w);
-                linalg::null_vector(&mut w.z, n, &mut vec);
+                linalg::null_vector(&mut w.z, n, out);
                 return Some(Root {
                     p,
                     k: k_new,
-                    vec,
                     converged: true,
                 });
             }
@@ -508,26 +563,27 @@ impl<'a> System<'a> {
         v: f64,
         p0: c64,
         k0: f64,
-        x0: &[c64],
-        slope: &mut Option<c64>,
+        io: &mut ModeIo,
         w: &mut Work,
     ) -> Option<Root> {
         let n = self.n;
+        let (x0, x) = (io.previous, &mut *io.out);
         let s = (0..n).max_by(|&a, &b| x0[a].norm_sqr().total_cmp(&x0[b].norm_sqr()))?;
         if x0[s].norm_sqr() == 0.0 {
             return None;
         }
         let scale = x0[s].inv();
-        let mut x: Vec<c64> = x0.iter().map(|&c| c * scale).collect();
+        for (xi, &c) in x.iter_mut().zip(x0) {
+            *xi = c * scale;
+        }
         let mut u = std::mem::take(&mut w.u);
         u.clear();
         u.resize(n, c64::new(0.0, 0.0));
-        let found = self.inverse_iteration_steps(v, p0, k0, s, &mut x, &mut u, slope, w);
+        let found = self.inverse_iteration_steps(v, p0, k0, s, x, &mut u, io.slope, w);
         w.u = u;
         found.map(|(p, k)| Root {
             p,
             k,
-            vec: x,
             converged: true,
         })
     }
@@ -648,8 +704,7 @@ impl<'a> System<'a> {
         &self,
         v: f64,
         p_pred: c64,
-        previous: &[c64],
-        slope: &mut Option<c64>,
+        io: &mut ModeIo,
         w: &mut Work,
         fallbacks: &mut usize,
     ) -> Result<Root, FlutterError> {
@@ -660,8 +715,8 @@ impl<'a> System<'a> {
                 // A real prediction: follow the real root first (k = 0, so C(0) = 1 and the
                 // system is real); when that root is gone, the nudged start below finds the pair.
                 let real = c64::new(p_pred.re, 0.0);
-                if let Some(r) = self.solve_inverse_iteration(v, real, 0.0, previous, slope, w)
-                    && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
+                if let Some(r) = self.solve_inverse_iteration(v, real, 0.0, io, w)
+                    && linalg::mac(io.out, io.previous) >= self.settings.mac_threshold
                 {
                     return Ok(r);
                 }
@@ -673,17 +728,17 @@ impl<'a> System<'a> {
                 p_pred + c64::new(0.0, 1e-3 * p_pred.norm().max(1e-9))
             };
             let found = self
-                .solve_inverse_iteration(v, start, k_pred, previous, slope, w)
-                .or_else(|| self.solve_newton_joint(v, start, k_pred, w))
-                .or_else(|| self.solve_newton(v, start, k_pred, w));
+                .solve_inverse_iteration(v, start, k_pred, io, w)
+                .or_else(|| self.solve_newton_joint(v, start, k_pred, io.out, w))
+                .or_else(|| self.solve_newton(v, start, k_pred, io.out, w));
             if let Some(r) = found
-                && linalg::mac(&r.vec, previous) >= self.settings.mac_threshold
+                && linalg::mac(io.out, io.previous) >= self.settings.mac_threshold
             {
                 return Ok(r);
             }
             *fallbacks += 1;
         }
-        self.solve_full(v, k_pred, previous, p_pred, w)
+        self.solve_full(v, k_pred, io.previous, p_pred, io.out, w)
     }
 
     // det(E + ρV²K_s): zero at static divergence.
@@ -819,39 +874,46 @@ pub fn solve_state(
     let speeds = &flight.speeds;
     let ns = speeds.len();
     let mut fallbacks = 0usize;
-    // history[mode] = roots at every speed so far.
-    let mut history: Vec<Vec<Root>> = vec![Vec::with_capacity(ns); n];
+    let mut history: Vec<Track> = (0..n).map(|_| Track::new(n, ns)).collect();
     // First speed: start from the in-vacuo modes.
     let v0 = speeds[0];
-    for r in 0..n {
+    for (r, track) in history.iter_mut().enumerate() {
         let omega = modal.natural_frequencies[r];
         let shape: Vec<c64> = (0..n)
             .map(|i| c64::new(modal.mode_shapes.get(i, r), 0.0))
             .collect();
-        let root = sys.solve_first(v0, omega, &shape, &mut w)?;
-        history[r].push(root);
+        let (_, out) = track.previous_and_slot(0);
+        let root = sys.solve_first(v0, omega, &shape, out, &mut w)?;
+        track.roots.push(root);
     }
     // slopes[mode] = the last dp/dk seen in its k iteration (a Newton step on k at the next speed).
     let mut slopes: Vec<Option<c64>> = vec![None; n];
     for j in 1..ns {
         let v = speeds[j];
-        for (hist, slope) in history.iter_mut().zip(slopes.iter_mut()) {
-            let p_pred = predict(hist, speeds, v);
-            let previous = &hist[j - 1].vec;
-            let root = sys.solve_tracked(v, p_pred, previous, slope, &mut w, &mut fallbacks)?;
-            hist.push(root);
+        for (track, slope) in history.iter_mut().zip(slopes.iter_mut()) {
+            let p_pred = predict(&track.roots, speeds, v);
+            let (previous, out) = track.previous_and_slot(j);
+            let mut io = ModeIo {
+                previous,
+                out,
+                slope,
+            };
+            let root = sys.solve_tracked(v, p_pred, &mut io, &mut w, &mut fallbacks)?;
+            track.roots.push(root);
         }
         // Two modes on one root: redo them by full eigen-solution and MAC.
         for a in 0..n {
             for b in a + 1..n {
-                let (pa, pb) = (history[a][j].p, history[b][j].p);
+                let (pa, pb) = (history[a].roots[j].p, history[b].roots[j].p);
                 // |pa − pb| ≤ 1e-7 max(|pa|, |pb|), squared.
                 if (pa - pb).norm_sqr() <= 1e-14 * pa.norm_sqr().max(pb.norm_sqr()) {
                     for m in [a, b] {
-                        let prev = history[m][j - 1].clone();
-                        let p_pred = predict(&history[m][..j], speeds, v);
-                        history[m][j] =
-                            sys.solve_full(v, sys.k_of(p_pred, v), &prev.vec, p_pred, &mut w)?;
+                        let track = &mut history[m];
+                        let p_pred = predict(&track.roots[..j], speeds, v);
+                        let (previous, out) = track.previous_and_slot(j);
+                        let k_pred = sys.k_of(p_pred, v);
+                        track.roots[j] =
+                            sys.solve_full(v, k_pred, previous, p_pred, out, &mut w)?;
                         fallbacks += 1;
                     }
                 }
@@ -861,8 +923,8 @@ pub fn solve_state(
     let mut points = Vec::with_capacity(ns * n);
     let mut unconverged = 0;
     for j in 0..ns {
-        for (r, hist) in history.iter().enumerate() {
-            let root = &hist[j];
+        for (r, track) in history.iter().enumerate() {
+            let root = &track.roots[j];
             if !root.converged {
                 unconverged += 1;
             }
@@ -878,16 +940,16 @@ pub fn solve_state(
     }
     // Flutter: first positive-to-non-positive damping change of an oscillatory mode, refined.
     let mut crossings = Vec::new();
-    for (r, hist) in history.iter().enumerate() {
+    for (r, track) in history.iter().enumerate() {
         for j in 1..ns {
-            let (lo, hi) = (&hist[j - 1], &hist[j]);
+            let (lo, hi) = (&track.roots[j - 1], &track.roots[j]);
             let oscillatory = lo.p.im > 0.0 && hi.p.im > 0.0;
             if oscillatory && lo.damping() > 0.0 && hi.damping() <= 0.0 {
                 let mut slope = slopes[r];
                 let c = refine_crossing(
                     &sys,
                     r,
-                    (speeds[j - 1], lo),
+                    (speeds[j - 1], lo, track.vector(j - 1)),
                     (speeds[j], hi),
                     &mut slope,
                     &mut w,
@@ -918,16 +980,17 @@ pub fn solve_state(
 fn refine_crossing(
     sys: &System,
     mode: usize,
-    lo: (f64, &Root),
+    lo: (f64, &Root, &[c64]),
     hi: (f64, &Root),
     slope: &mut Option<c64>,
     w: &mut Work,
 ) -> Result<Crossing, FlutterError> {
-    let (va, ra) = lo;
+    let (va, ra, vec_a) = lo;
     let (vb, rb) = hi;
     let (mut a, mut fa) = (va, ra.damping());
     let (mut b, mut fb) = (vb, rb.damping());
-    let mut best = rb.clone();
+    let mut best = *rb;
+    let mut out = vec![c64::new(0.0, 0.0); vec_a.len()];
     let mut best_v = vb;
     let mut dummy = 0usize;
     let tol = sys.settings.refine_tolerance;
@@ -940,7 +1003,12 @@ fn refine_crossing(
         // Predictor: linear in V between the bracketing roots.
         let t = (c - va) / (vb - va);
         let p_pred = ra.p + (rb.p - ra.p) * t;
-        let root = sys.solve_tracked(c, p_pred, &ra.vec, slope, w, &mut dummy)?;
+        let mut io = ModeIo {
+            previous: vec_a,
+            out: &mut out,
+            slope: &mut *slope,
+        };
+        let root = sys.solve_tracked(c, p_pred, &mut io, w, &mut dummy)?;
         let fc = root.damping();
         best = root;
         best_v = c;
