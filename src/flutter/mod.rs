@@ -302,16 +302,14 @@ impl<'a> System<'a> {
             self.ops.speed_operators(self.rho, v, &mut w.at_speed);
             w.speed = v;
         }
+        for (z, &d) in w.c.iter_mut().zip(&self.modal.damping.data) {
+            *z = c64::new(d, 0.0);
+        }
+        for (z, &e) in w.k.iter_mut().zip(&self.modal.stiffness.data) {
+            *z = c64::new(e, 0.0);
+        }
         let ck = self.ops.theodorsen(k);
-        let at = &w.at_speed;
-        let damping = self.modal.damping.data.iter().zip(&at.damping);
-        for ((z, (&d, &da)), &dc) in w.c.iter_mut().zip(damping).zip(&at.damping_circ) {
-            *z = c64::new(d + da + ck.re * dc, ck.im * dc);
-        }
-        let stiffness = self.modal.stiffness.data.iter().zip(&at.stiffness_circ);
-        for (z, (&e, &kc)) in w.k.iter_mut().zip(stiffness) {
-            *z = c64::new(e + ck.re * kc, ck.im * kc);
-        }
+        w.at_speed.add(ck, &mut w.c, &mut w.k);
     }
 
     // k = |Im p| b/V (0 for a real root).
