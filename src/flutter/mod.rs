@@ -659,8 +659,8 @@ impl<'a> System<'a> {
             settled = Some((k, p));
             // Newton on g(k) = Im p(k)·b/V − k with the mode's dp/dk (from this iteration or
             // the previous speed's), p moved along it; the secant of `kit` without one.
-            match slope.and_then(|sl| self.k_newton(v, k, k_new, sl)) {
-                Some((kn, sl)) => {
+            match slope.and_then(|sl| Some((sl, self.k_newton(v, k, k_new, sl)?))) {
+                Some((sl, kn)) => {
                     p += sl * (kn - k);
                     p.im = p.im.max(0.0);
                     k = kn;
@@ -674,17 +674,13 @@ impl<'a> System<'a> {
     // Newton step k − g/g' on g(k) = Im p(k)·b/V − k (g = k_new − k) with dp/dk = `slope`;
     // None when g' is near zero, k would turn negative or move by more than 1 % (a stale
     // slope far from the root); the secant takes over then.
-    fn k_newton(&self, v: f64, k: f64, k_new: f64, slope: c64) -> Option<(f64, c64)> {
+    fn k_newton(&self, v: f64, k: f64, k_new: f64, slope: c64) -> Option<f64> {
         let dg = slope.im * self.b / v - 1.0;
         if !(dg.abs() > 1e-3) {
             return None;
         }
         let kn = k - (k_new - k) / dg;
-        if kn.is_finite() && kn >= 0.0 && (kn - k).abs() <= 0.01 * k.max(1e-6) {
-            Some((kn, slope))
-        } else {
-            None
-        }
+        (kn.is_finite() && kn >= 0.0 && (kn - k).abs() <= 0.01 * k.max(1e-6)).then_some(kn)
     }
 
     // Z = p²M + pC + K and Z' = 2pM + C from the built matrices.
