@@ -659,7 +659,7 @@ impl<'a> System<'a> {
             settled = Some((k, p));
             // Newton on g(k) = Im p(k)·b/V − k with the mode's dp/dk (from this iteration or
             // the previous speed's), p moved along it; the secant of `kit` without one.
-            match slope.and_then(|sl| Some((sl, self.k_newton(v, k, k_new, sl)?))) {
+            match slope.and_then(|sl| self.k_newton(v, k, k_new, sl).map(|kn| (sl, kn))) {
                 Some((sl, kn)) => {
                     p += sl * (kn - k);
                     p.im = p.im.max(0.0);
