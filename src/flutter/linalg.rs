@@ -8,8 +8,8 @@
 use faer::c64;
 use smallvec::SmallVec;
 
-// Scratch copies stay on the stack up to 8 × 8 (the usual mode counts).
-type Scratch<T> = SmallVec<[T; 64]>;
+/// Scratch copies of small matrices, on the stack up to 8 × 8 (the usual mode counts).
+pub type Scratch<T> = SmallVec<[T; 64]>;
 
 /// Solve `a x = rhs` in place for `ncols` right-hand sides stored row-major (n × ncols),
 /// Gaussian elimination with partial pivoting on a copy of `a` (n × n). Returns false if

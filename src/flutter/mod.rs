@@ -35,7 +35,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use faer::c64;
 use serde::Serialize;
-use smallvec::SmallVec;
 use thiserror::Error;
 
 use crate::aero::{AeroError, AeroOperators, AeroSettings, SpeedOperators};
@@ -739,7 +738,7 @@ impl<'a> System<'a> {
     fn static_det(&self, v: f64, ks: &[f64]) -> f64 {
         let e = &self.modal.stiffness.data;
         let s = self.rho * v * v;
-        let m: SmallVec<[f64; 64]> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
+        let m: linalg::Scratch<f64> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
         linalg::det_real(&m, self.n)
     }
 }
