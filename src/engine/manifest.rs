@@ -8,7 +8,6 @@ use serde_json::Value;
 use std::collections::BTreeMap;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::time::{SystemTime, UNIX_EPOCH};
 
 /// Manifest format version.
 pub const VERSION: u32 = 1;
@@ -130,37 +129,14 @@ impl Manifest {
     }
 }
 
-/// Civil date (y, m, d) of a day count since 1970-01-01 (Howard Hinnant's `civil_from_days`).
-pub fn civil_from_days(z: i64) -> (i64, u32, u32) {
-    let z = z + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
-    (yoe + era * 400 + i64::from(m <= 2), m, d)
-}
-
-/// RFC 3339 UTC timestamp of `secs` since the Unix epoch.
-pub fn rfc3339(secs: i64) -> String {
-    let (y, m, d) = civil_from_days(secs.div_euclid(86_400));
-    let s = secs.rem_euclid(86_400);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        s / 3600,
-        (s / 60) % 60,
-        s % 60
-    )
+/// RFC 3339 UTC timestamp to the second (truncated), e.g. `2026-12-14T05:06:35Z`.
+pub fn rfc3339(t: jiff::Timestamp) -> String {
+    format!("{t:.0}")
 }
 
 /// Now, as RFC 3339 UTC.
 pub fn now_rfc3339() -> String {
-    let secs = SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs() as i64);
-    rfc3339(secs)
+    rfc3339(jiff::Timestamp::now())
 }
 
 #[cfg(test)]
@@ -169,10 +145,13 @@ mod tests {
 
     #[test]
     fn timestamps() {
-        assert_eq!(rfc3339(0), "1970-01-01T00:00:00Z");
+        let at = |s, ns| rfc3339(jiff::Timestamp::new(s, ns).unwrap());
+        assert_eq!(at(0, 0), "1970-01-01T00:00:00Z");
         // 2000-03-01 (leap year, after Feb 29) = 951868800 (date -u -d 2000-03-01 +%s).
-        assert_eq!(rfc3339(951_868_800), "2000-03-01T00:00:00Z");
-        assert_eq!(rfc3339(1_781_413_595), "2026-06-14T05:06:35Z");
+        assert_eq!(at(951_868_800, 0), "2000-03-01T00:00:00Z");
+        // Fractions of a second are cut, not rounded.
+        assert_eq!(at(1_781_413_595, 999_999_999), "2026-06-14T05:06:35Z");
+        assert!(now_rfc3339().ends_with('Z'));
     }
 
     #[test]
