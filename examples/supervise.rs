@@ -1,10 +1,13 @@
 //! Run OpenFOAM applications one after another under the pipeline supervisor.
 //!
 //! `supervise CASE LOGDIR APP [APP ...]` runs each APP (no arguments) in CASE with the minimal
-//! OpenFOAM environment, logging to `LOGDIR/<app>.N.log`, with log scanning and progress
-//! (`SUPERVISE_PROGRESS=off` disables the display, `=plain` prints a line a second). Ctrl-C stops the solver gracefully.
+//! OpenFOAM environment, logging to `LOGDIR/<app>.N.log`, its log read by the OpenFOAM watcher
+//! (`cfd::foam::log::FoamLog`) for progress and failures (`SUPERVISE_PROGRESS=off` disables
+//! the display, `=plain` prints a line a second). Ctrl-C stops the solver gracefully (SIGUSR1,
+//! OpenFOAM's `stopAtWriteNowSignal`).
 //! Used by `benches/supervisor.sh` to measure the supervisor's overhead.
 
+use pipeline::cfd::foam::log::FoamLog;
 use pipeline::engine::runner::{
     CancelToken, Job, ProgressHub, Supervision, cancel_on_signals, supervise,
 };
@@ -37,8 +40,10 @@ async fn main() -> ExitCode {
         ..Supervision::default()
     };
     for app in &args[2..] {
-        let mut job = Job::new(app, &[], &case, &log_dir)
-            .inherit_env(&pipeline::cfd::foam::version::environment());
+        let mut job = FoamLog::default().attach(
+            Job::new(app, &[], &case, &log_dir)
+                .inherit_env(&pipeline::cfd::foam::version::environment()),
+        );
         if let Some(end) = end_time(&case) {
             job = job.end_time(end);
         }

@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use crate::cfd::foam::case::{self as foamcase, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS};
+use crate::cfd::foam::log::FoamLog;
 use crate::cfd::foam::version::{self, Installation};
 use crate::cfd::foam::{Case, CaseParams, MeshParams, Stage as FoamStage};
 use crate::cfd::forces::{self, ForceQuery};
@@ -497,8 +498,11 @@ impl<'a> Pipeline<'a> {
         cmd: &crate::cfd::foam::FoamCommand,
         span: Option<(f64, f64)>,
     ) -> Job {
-        let args: Vec<&str> = cmd.args.iter().map(String::as_str).collect();
-        let mut job = Job::new(&cmd.app, &args, &cmd.cwd, &ctx.log_dir);
+        let mut args: Vec<&str> = cmd.args.iter().map(String::as_str).collect();
+        if cmd.ranks > 1 {
+            args.push("-parallel"); // OpenFOAM's flag for a decomposed case
+        }
+        let mut job = FoamLog::default().attach(Job::new(&cmd.app, &args, &cmd.cwd, &ctx.log_dir));
         job.env = std::env::vars().collect();
         if let Some(inst) = &self.foam {
             job.env.extend(inst.env.iter().cloned());

@@ -27,10 +27,14 @@ fn installation() -> Option<Installation> {
 
 fn run(inst: &Installation, c: &FoamCommand) -> String {
     let t = Instant::now();
+    let mut args = c.args.clone();
+    if c.ranks > 1 {
+        args.push("-parallel".into());
+    }
     let (program, args) = pipeline::engine::runner::mpi::mpi_command(
         c.ranks as usize,
         &c.app,
-        &c.args,
+        &args,
         pipeline::engine::runner::mpi::running_as_root(),
     );
     let out = Command::new(&program)

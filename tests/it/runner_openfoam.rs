@@ -3,9 +3,8 @@
 //! (`stopAtWriteNowSignal 10`) and resume from the written time, a real FOAM FATAL ERROR, and
 //! a 2-rank MPI run. Each test prints a message and passes when OpenFOAM is absent.
 
-use pipeline::engine::runner::{
-    CancelToken, Failure, Job, Reason, RunError, Supervision, supervise,
-};
+use pipeline::cfd::foam::log::{FoamLog, LogFailure};
+use pipeline::engine::runner::{CancelToken, Job, Reason, RunError, Supervision, supervise};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -24,9 +23,13 @@ fn cavity(dir: &Path, steps: u32) -> PathBuf {
     case
 }
 
+/// An OpenFOAM job (watched by [`FoamLog`], stopped by SIGUSR1); `-parallel` is the
+/// caller's.
 fn job(app: &str, args: &[&str], case: &Path) -> Job {
-    Job::new(app, args, case, &case.join("log"))
-        .inherit_env(&pipeline::cfd::foam::version::environment())
+    FoamLog::default().attach(
+        Job::new(app, args, case, &case.join("log"))
+            .inherit_env(&pipeline::cfd::foam::version::environment()),
+    )
 }
 
 async fn run_ok(j: &Job) -> pipeline::engine::runner::Finished {
@@ -153,7 +156,10 @@ async fn a_missing_field_is_a_foam_fatal_error_with_its_message() {
     .await
     .unwrap_err();
     match &e {
-        RunError::Failed(f) if matches!(f.reason, Reason::Log(Failure::FoamFatal(_))) => {
+        RunError::Failed(f)
+            if matches!(&f.reason, Reason::Log(l)
+                if matches!(l.downcast_ref(), Some(LogFailure::FoamFatal(_)))) =>
+        {
             let tail = &f.tail;
             assert!(
                 tail.contains("cannot find file") && tail.contains("0/p"),
@@ -186,8 +192,9 @@ async fn two_mpi_ranks() {
     .unwrap();
     run_ok(&job("blockMesh", &[], &case)).await;
     run_ok(&job("decomposePar", &[], &case)).await;
-    let j = job("icoFoam", &[], &case).mpi(2);
+    let j = job("icoFoam", &["-parallel"], &case).mpi(2);
     assert_eq!(j.program, "mpirun");
+    assert_eq!(j.args.last().map(String::as_str), Some("-parallel"));
     assert_eq!(j.cores, 2);
     let f = run_ok(&j).await;
     assert_eq!(f.steps, 40);
@@ -239,25 +246,28 @@ async fn cancelling_an_mpi_run_stops_every_rank_gracefully() {
     let cancel = CancelToken::new();
     let (c2, case2) = (cancel.clone(), case.clone());
     let watcher = tokio::spawn(async move {
-        // Wait until both ranks run (mpirun's start-up takes longer on a loaded machine),
-        // then let them compute a little before the stop.
+        // Wait until both ranks run and the solver steps (mpirun's start-up takes longer on a
+        // loaded machine; a rank signalled before OpenFOAM installed its stopAtWriteNow
+        // handler dies of the signal), then let them compute a little before the stop.
         let deadline = std::time::Instant::now() + Duration::from_secs(60);
+        let log = case2.join("log/icoFoam.1.log");
         let ranks = loop {
             let ranks: Vec<_> = processes_in(&case2)
                 .into_iter()
                 .filter(|(_, c)| c == "icoFoam")
                 .collect();
-            if ranks.len() >= 2 || std::time::Instant::now() > deadline {
+            let stepping = std::fs::read_to_string(&log).is_ok_and(|t| t.contains("\nTime = "));
+            if (ranks.len() >= 2 && stepping) || std::time::Instant::now() > deadline {
                 break ranks;
             }
             tokio::time::sleep(Duration::from_millis(100)).await;
         };
-        tokio::time::sleep(Duration::from_millis(500)).await;
+        tokio::time::sleep(Duration::from_millis(300)).await;
         c2.cancel();
         ranks
     });
     let r = supervise(
-        &job("icoFoam", &[], &case).mpi(2),
+        &job("icoFoam", &["-parallel"], &case).mpi(2),
         &Supervision::default(),
         &cancel,
     )

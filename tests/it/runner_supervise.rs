@@ -1,14 +1,27 @@
-//! The supervisor against fake solvers (`/bin/sh` scripts): progress parsing, each failure
-//! class with its log tail, cancellation (graceful SIGUSR1, escalation to SIGKILL, dropped
-//! future), no orphans, and log numbering across reruns. No OpenFOAM needed.
+//! The supervisor against fake solvers (`/bin/sh` scripts that print OpenFOAM-like logs,
+//! watched by the OpenFOAM log watcher): progress parsing, each failure class with its log
+//! tail, cancellation (the graceful stop signal, escalation to SIGKILL, dropped future), no
+//! orphans, and log numbering across reruns; and the generic parts (a job without a watcher
+//! or a stop signal, a watcher of another program). No OpenFOAM needed.
 
+use pipeline::cfd::foam::log::{FoamLog, LogFailure};
 use pipeline::engine::runner::{
-    CancelToken, Failure, Job, Reason, RunError, Supervision, log, supervise,
+    CancelToken, Failure, Job, LineEvent, LogWatcher, Reason, RunError, Supervision, log, supervise,
 };
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+/// A fake OpenFOAM application: its log read by the OpenFOAM watcher (Courant limit 50),
+/// SIGUSR1 as its stop signal.
 fn sh(dir: &Path, script: &str) -> Job {
+    let watcher = FoamLog {
+        courant_limit: Some(50.0),
+    };
+    watcher.attach(plain(dir, script))
+}
+
+/// A program without a watcher or a stop signal.
+fn plain(dir: &Path, script: &str) -> Job {
     Job::new("/bin/sh", &["-c", script], dir, &dir.join("log/test")).label("test/fake")
 }
 
@@ -17,8 +30,15 @@ fn quick() -> Supervision {
         stop_grace: Duration::from_millis(500),
         term_grace: Duration::from_millis(500),
         fatal_grace: Duration::from_millis(500),
-        courant_limit: Some(50.0),
         ..Supervision::default()
+    }
+}
+
+/// The OpenFOAM failure of a reason, if it is one.
+fn foam(reason: &Reason) -> Option<&LogFailure> {
+    match reason {
+        Reason::Log(f) => f.downcast_ref::<LogFailure>(),
+        _ => None,
     }
 }
 
@@ -112,7 +132,7 @@ async fn environment_is_explicit() {
 async fn nonzero_exit_with_tail() {
     let (reason, tail, _, _) =
         failure_of("i=0; while [ $i -lt 30 ]; do echo line$i; i=$((i+1)); done; exit 3").await;
-    assert_eq!(reason, Reason::Exit(3));
+    assert!(matches!(reason, Reason::Exit(3)), "{reason:?}");
     // The last 20 lines: line10 .. line29.
     assert!(
         tail.starts_with("line10\n") && tail.ends_with("line29"),
@@ -129,8 +149,8 @@ async fn foam_fatal_error_is_reported_with_its_message() {
     )
     .await;
     assert_eq!(
-        reason,
-        Reason::Log(Failure::FoamFatal(
+        foam(&reason),
+        Some(&LogFailure::FoamFatal(
             "FOAM FATAL ERROR: cannot find file \"0/U\"".into()
         ))
     );
@@ -145,7 +165,7 @@ async fn foam_fatal_error_is_reported_with_its_message() {
 async fn foam_fatal_io_error() {
     let (reason, _, _, _) =
         failure_of("echo '--> FOAM FATAL IO ERROR: '; echo 'keyword x is undefined'; exit 1").await;
-    assert!(matches!(reason, Reason::Log(Failure::FoamFatal(l)) if l.contains("IO ERROR")));
+    assert!(matches!(foam(&reason), Some(LogFailure::FoamFatal(l)) if l.contains("IO ERROR")));
 }
 
 #[tokio::test]
@@ -156,14 +176,14 @@ async fn sigfpe_in_log_and_exit_136_and_signal_8() {
     )
     .await;
     assert!(
-        matches!(reason, Reason::Log(Failure::FloatingPoint(_))),
+        matches!(foam(&reason), Some(LogFailure::FloatingPoint(_))),
         "{reason:?}"
     );
     assert!(tail.contains("sigFpe::sigHandler"), "{tail}");
     let (reason, _, _, _) = failure_of("exit 136").await;
-    assert_eq!(reason, Reason::FloatingPointExit);
+    assert!(matches!(reason, Reason::FloatingPointExit), "{reason:?}");
     let (reason, _, _, _) = failure_of("kill -FPE $$").await;
-    assert_eq!(reason, Reason::FloatingPointExit);
+    assert!(matches!(reason, Reason::FloatingPointExit), "{reason:?}");
 }
 
 #[tokio::test]
@@ -175,7 +195,7 @@ async fn nan_residual_stops_a_solver_that_keeps_going() {
     )
     .await;
     assert!(
-        matches!(reason, Reason::Log(Failure::NotANumber(_))),
+        matches!(foam(&reason), Some(LogFailure::NotANumber(_))),
         "{reason:?}"
     );
     assert!(tail.contains("Initial residual = nan"), "{tail}");
@@ -187,7 +207,7 @@ async fn nan_force_is_a_failure() {
     let (reason, _, _, _) =
         failure_of("echo 'Sum of forces'; echo '    Total    : (nan 0 1.5)'; sleep 30").await;
     assert!(
-        matches!(reason, Reason::Log(Failure::NotANumber(_))),
+        matches!(foam(&reason), Some(LogFailure::NotANumber(_))),
         "{reason:?}"
     );
 }
@@ -199,8 +219,8 @@ async fn runaway_courant_number_is_stopped() {
     )
     .await;
     assert_eq!(
-        reason,
-        Reason::Log(Failure::Courant {
+        foam(&reason),
+        Some(&LogFailure::Courant {
             max: 80.2,
             limit: 50.0
         })
@@ -482,4 +502,110 @@ async fn a_divergence_is_reported_with_time_and_last_courant_number() {
         msg.starts_with("test/fake failed at t = 0.3 (Courant max 40.3): floating point exception"),
         "{msg}"
     );
+}
+
+// ---- The generic supervisor: no watcher, no stop signal, a watcher of another program. ----
+
+#[tokio::test]
+async fn without_a_watcher_the_log_is_only_written() {
+    let d = tempfile::tempdir().unwrap();
+    let f = supervise(
+        &plain(
+            d.path(),
+            "echo 'Time = 1'; echo '--> FOAM FATAL ERROR: '; echo nan",
+        ),
+        &quick(),
+        &CancelToken::new(),
+    )
+    .await
+    .unwrap();
+    assert_eq!((f.steps, f.last_time), (0, None));
+    assert!(std::fs::read_to_string(&f.log).unwrap().ends_with("nan\n"));
+}
+
+#[tokio::test]
+async fn without_a_stop_signal_cancelling_terminates_at_once() {
+    let d = tempfile::tempdir().unwrap();
+    // Would survive SIGUSR1 (its trap exits 0, as a graceful stop) but not SIGTERM.
+    let script = "trap 'exit 0' USR1; echo $$ > self.pid; while true; do sleep 0.05; done";
+    let cancel = CancelToken::new();
+    let (c2, dir) = (cancel.clone(), d.path().to_path_buf());
+    tokio::spawn(async move {
+        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
+            .await
+            .unwrap();
+        c2.cancel();
+    });
+    let sup = Supervision {
+        stop_grace: Duration::from_secs(60),
+        ..quick()
+    };
+    let t = Instant::now();
+    let r = supervise(&plain(d.path(), script), &sup, &cancel).await;
+    assert!(
+        matches!(
+            r,
+            Err(RunError::Cancelled {
+                graceful: false,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+}
+
+/// The error of [`Steps`].
+#[derive(Debug, thiserror::Error)]
+#[error("too hot: {0}")]
+struct TooHot(f64);
+
+/// A watcher of another log format: `step <t>`, `temp <x>`, and `temp` above 10 is a failure.
+#[derive(Debug)]
+struct Steps;
+
+impl LogWatcher for Steps {
+    fn line(&self, line: &str) -> LineEvent {
+        let parse = |p| {
+            line.strip_prefix(p)
+                .and_then(|v: &str| v.parse::<f64>().ok())
+        };
+        if let Some(t) = parse("step ") {
+            LineEvent::Time(t)
+        } else if let Some(x) = parse("temp ") {
+            if x > 10.0 {
+                LineEvent::Failure(Failure::terminate(TooHot(x)))
+            } else {
+                LineEvent::Monitor(x)
+            }
+        } else {
+            LineEvent::None
+        }
+    }
+
+    fn monitor_name(&self) -> &str {
+        "temperature"
+    }
+}
+
+#[tokio::test]
+async fn a_watcher_of_another_program() {
+    let d = tempfile::tempdir().unwrap();
+    let script = "echo 'step 1'; echo 'temp 4'; echo 'step 2'; echo 'temp 12'; sleep 30";
+    let job = plain(d.path(), script).watch(Steps);
+    let e = supervise(&job, &quick(), &CancelToken::new())
+        .await
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("test/fake failed at t = 2 (temperature 4): too hot: 12\n"),
+        "{e}"
+    );
+    match e {
+        RunError::Failed(f) => match &f.reason {
+            Reason::Log(l) => assert!(matches!(l.downcast_ref::<TooHot>(), Some(TooHot(12.0)))),
+            other => panic!("{other:?}"),
+        },
+        other => panic!("{other:?}"),
+    }
 }

@@ -4,6 +4,7 @@
 //! the fix, a crash between a stage's output and its manifest record reruns it, the lock
 //! refuses a second process, and supervised jobs inside stages (failure tail, cancel, budget).
 
+use pipeline::cfd::foam::log::FoamLog;
 use pipeline::engine::runner::{CoreBudget, Job, RunError, Supervision};
 use pipeline::engine::{
     Decision, Engine, EngineError, FnStage, LockError, Manifest, Stage, StageError, Status,
@@ -495,7 +496,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     let work = d.path().to_path_buf();
     let geo = FnStage::new("geometry", &[], json!({}), |_| Ok(json!({})));
     let mesh = FnStage::new("mesh", &["geometry"], json!({}), |ctx| {
-        let job = ctx.job(
+        let job = FoamLog::default().attach(ctx.job(
             "/bin/sh",
             &[
                 "-c",
@@ -503,7 +504,7 @@ fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
             ],
             ctx.work,
             &[],
-        );
+        ));
         ctx.run_job(&job)?;
         Ok(json!({}))
     });
@@ -543,7 +544,7 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     let solve = FnStage::new("morph", &[], json!({}), |ctx| {
         let script =
             "trap 'echo stopping; exit 0' USR1; while true; do echo 'Time = 0.1'; sleep 0.05; done";
-        let job = ctx.job("/bin/sh", &["-c", script], ctx.work, &[]);
+        let job = FoamLog::default().attach(ctx.job("/bin/sh", &["-c", script], ctx.work, &[]));
         ctx.run_job(&job)?;
         Ok(json!({}))
     });
@@ -620,12 +621,12 @@ fn the_first_failing_case_stops_the_others() {
     let work = d.path().to_path_buf();
     let results = RefCell::new(Vec::new());
     let cases = FnStage::new("forces", &[], json!({}), |ctx| {
-        let ok = ctx.job(
+        let ok = FoamLog::default().attach(ctx.job(
             "/bin/sh",
             &["-c", "trap 'exit 0' USR1; sleep 20 & wait"],
             ctx.work,
             &[],
-        );
+        ));
         let bad = ctx.job("/bin/sh", &["-c", "sleep 0.2; exit 4"], ctx.work, &[]);
         let t = Instant::now();
         *results.borrow_mut() = ctx.run_jobs(&[ok, bad]);

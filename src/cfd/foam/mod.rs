@@ -16,6 +16,7 @@
 
 pub mod case;
 pub mod format;
+pub mod log;
 pub mod polymesh;
 pub mod render;
 pub mod version;

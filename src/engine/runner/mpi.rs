@@ -1,5 +1,11 @@
-//! MPI wrapping (`mpirun -np N app ... -parallel`) and a core budget so independent cases
+//! MPI wrapping (`mpirun -np N program args...`) and a core budget so independent cases
 //! can run concurrently without oversubscribing the machine.
+//!
+//! Open MPI's `mpirun` forwards SIGUSR1 and SIGUSR2 to every rank, answers SIGTERM by sending
+//! the ranks SIGTERM (then SIGKILL after a few seconds), and its ranks exit by themselves when
+//! `mpirun` is killed (checked with Open MPI 4.1); as root it needs `--allow-run-as-root`. A
+//! program's own flag for a parallel run is the caller's business: it belongs in the
+//! program's arguments.
 
 use std::sync::Arc;
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
@@ -11,7 +17,7 @@ pub fn running_as_root() -> bool {
 }
 
 /// Program and arguments for `np` ranks: unchanged for `np <= 1`, otherwise
-/// `mpirun -np N [--allow-run-as-root] app args... -parallel`.
+/// `mpirun -np N [--allow-run-as-root] app args...`.
 pub fn mpi_command(np: usize, app: &str, args: &[String], as_root: bool) -> (String, Vec<String>) {
     if np <= 1 {
         return (app.to_string(), args.to_vec());
@@ -22,9 +28,6 @@ pub fn mpi_command(np: usize, app: &str, args: &[String], as_root: bool) -> (Str
     }
     out.push(app.to_string());
     out.extend(args.iter().cloned());
-    if !args.iter().any(|a| a == "-parallel") {
-        out.push("-parallel".to_string());
-    }
     ("mpirun".to_string(), out)
 }
 
@@ -78,25 +81,17 @@ mod tests {
     fn serial_is_unchanged_and_parallel_is_wrapped() {
         let args = vec!["-case".to_string(), "c".to_string()];
         assert_eq!(
-            mpi_command(1, "simpleFoam", &args, true),
-            ("simpleFoam".into(), args.clone())
+            mpi_command(1, "solver", &args, true),
+            ("solver".into(), args.clone())
         );
-        let (p, a) = mpi_command(2, "simpleFoam", &args, true);
+        let (p, a) = mpi_command(2, "solver", &args, true);
         assert_eq!(p, "mpirun");
         assert_eq!(
             a,
-            [
-                "-np",
-                "2",
-                "--allow-run-as-root",
-                "simpleFoam",
-                "-case",
-                "c",
-                "-parallel"
-            ]
+            ["-np", "2", "--allow-run-as-root", "solver", "-case", "c"]
         );
-        let (_, a) = mpi_command(4, "pimpleFoam", &[], false);
-        assert_eq!(a, ["-np", "4", "pimpleFoam", "-parallel"]);
+        let (_, a) = mpi_command(4, "solver", &[], false);
+        assert_eq!(a, ["-np", "4", "solver"]);
     }
 
     #[tokio::test]

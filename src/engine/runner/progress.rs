@@ -1,4 +1,4 @@
-//! Progress of running solvers, fed from their logs: an indicatif bar per solver when stderr
+//! Progress of running programs, fed from their logs: an indicatif bar per solver when stderr
 //! is a terminal, plain periodic lines otherwise (CI logs).
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -6,12 +6,12 @@ use std::io::IsTerminal;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-/// Written by the log scanner thread, read by the progress ticker: no lock on the hot path.
+/// Written by the log follower thread, read by the progress ticker: no lock on the hot path.
 #[derive(Debug)]
 pub struct Live {
     time_bits: AtomicU64,
     steps: AtomicU64,
-    courant_bits: AtomicU64,
+    monitor_bits: AtomicU64,
 }
 
 impl Default for Live {
@@ -19,7 +19,7 @@ impl Default for Live {
         Self {
             time_bits: AtomicU64::new(f64::NAN.to_bits()),
             steps: AtomicU64::new(0),
-            courant_bits: AtomicU64::new(f64::NAN.to_bits()),
+            monitor_bits: AtomicU64::new(f64::NAN.to_bits()),
         }
     }
 }
@@ -36,17 +36,17 @@ impl Live {
         Some(f64::from_bits(self.time_bits.load(Ordering::Relaxed))).filter(|t| !t.is_nan())
     }
 
-    /// Record the latest maximum Courant number.
-    pub fn courant(&self, max: f64) {
-        self.courant_bits.store(max.to_bits(), Ordering::Relaxed);
+    /// Record the latest value of the monitored quantity (e.g. a maximum Courant number).
+    pub fn monitor(&self, value: f64) {
+        self.monitor_bits.store(value.to_bits(), Ordering::Relaxed);
     }
 
-    /// Latest maximum Courant number seen, if any.
-    pub fn last_courant(&self) -> Option<f64> {
-        Some(f64::from_bits(self.courant_bits.load(Ordering::Relaxed))).filter(|c| !c.is_nan())
+    /// Latest monitored value seen, if any.
+    pub fn last_monitor(&self) -> Option<f64> {
+        Some(f64::from_bits(self.monitor_bits.load(Ordering::Relaxed))).filter(|c| !c.is_nan())
     }
 
-    /// Number of `Time =` lines seen.
+    /// Number of steps seen.
     pub fn steps(&self) -> u64 {
         self.steps.load(Ordering::Relaxed)
     }
@@ -101,9 +101,9 @@ pub fn summary(
 /// How progress is shown.
 #[derive(Debug, Clone)]
 pub enum ProgressHub {
-    /// One bar per running solver (stderr is a terminal).
+    /// One bar per running program (stderr is a terminal).
     Bars(MultiProgress),
-    /// A plain line per solver every `every` (stderr is not a terminal).
+    /// A plain line per program every `every` (stderr is not a terminal).
     Plain { every: Duration },
     /// Nothing (tests, benchmarks).
     Off,
@@ -142,7 +142,7 @@ impl ProgressHub {
         }
     }
 
-    /// Start tracking one solver that runs from simulated time `start` to `end`.
+    /// Start tracking one program that runs from simulated time `start` to `end`.
     pub fn track(&self, label: &str, start: f64, end: Option<f64>) -> Tracker {
         let bar = match self {
             ProgressHub::Bars(mp) => {
@@ -174,7 +174,7 @@ impl ProgressHub {
     }
 }
 
-/// Progress of one solver.
+/// Progress of one program.
 #[derive(Debug)]
 pub struct Tracker {
     label: String,
