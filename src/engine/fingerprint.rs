@@ -1,5 +1,6 @@
-//! Stage fingerprints: sha256 over the per-key hashes of a stage's resolved inputs, so a
-//! changed fingerprint can be explained key by key ("stale because cfd.mesh.level changed").
+//! Stage fingerprints: sha256 over the per-key hashes of a stage's resolved inputs, templates,
+//! upstream fingerprints and [`Versions`], so a changed fingerprint can be explained key by
+//! key ("stale because cfd.mesh.level changed").
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -122,20 +123,47 @@ impl Entry {
 /// Key prefixes of the non-input ingredients (they cannot clash with dotted input keys).
 pub const TEMPLATE: &str = "template:";
 pub const UPSTREAM: &str = "upstream:";
+pub const VERSION: &str = "version:";
+/// The key of this program's version (`version:<tool>` for the tools').
 pub const PROGRAM: &str = "version:program";
-pub const OPENFOAM: &str = "version:openfoam";
+
+/// Versions that every fingerprint covers: this program's, and those of the external tools
+/// its stages run (a new version of either reruns every stage).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Versions {
+    /// This program's version (`env!("CARGO_PKG_VERSION")`).
+    pub program: String,
+    /// (name, version) of each external tool, e.g. `("solver", "v2.1")`;
+    /// fingerprinted as `version:<name>`, explained as `<name> version changed`.
+    pub tools: Vec<(String, String)>,
+}
+
+impl Versions {
+    /// This program's version and no tools.
+    pub fn new(program: &str) -> Self {
+        Versions {
+            program: program.to_string(),
+            tools: Vec::new(),
+        }
+    }
+
+    /// Add an external tool's version.
+    pub fn tool(mut self, name: &str, version: &str) -> Self {
+        self.tools.push((name.to_string(), version.to_string()));
+        self
+    }
+}
 
 /// Everything a stage's fingerprint covers, key by key.
 pub type Summary = BTreeMap<String, Entry>;
 
 /// Build the summary of a stage: flattened inputs, template texts, upstream fingerprints and the
-/// program and OpenFOAM versions.
+/// program and tool versions.
 pub fn summarize(
     inputs: &Value,
     templates: &[(String, String)],
     upstream: &[(String, String)],
-    program: &str,
-    openfoam: &str,
+    versions: &Versions,
 ) -> Summary {
     let mut s: Summary = flatten(inputs)
         .iter()
@@ -153,8 +181,10 @@ pub fn summarize(
             },
         );
     }
-    s.insert(PROGRAM.to_string(), Entry::of_text(program));
-    s.insert(OPENFOAM.to_string(), Entry::of_text(openfoam));
+    s.insert(PROGRAM.to_string(), Entry::of_text(&versions.program));
+    for (tool, version) in &versions.tools {
+        s.insert(format!("{VERSION}{tool}"), Entry::of_text(version));
+    }
     s
 }
 
@@ -192,10 +222,8 @@ fn describe_key(key: &str) -> String {
         format!("template {t}")
     } else if let Some(u) = key.strip_prefix(UPSTREAM) {
         format!("upstream {u}")
-    } else if key == PROGRAM {
-        "program version".to_string()
-    } else if key == OPENFOAM {
-        "OpenFOAM version".to_string()
+    } else if let Some(v) = key.strip_prefix(VERSION) {
+        format!("{v} version")
     } else {
         key.to_string()
     }
@@ -272,10 +300,11 @@ mod tests {
 
     #[test]
     fn fingerprint_changes_with_any_ingredient_and_diff_names_it() {
-        let base = summarize(&json!({"mesh": {"level": 3}}), &[], &[], "0.1.0", "v1912");
-        let same = summarize(&json!({"mesh": {"level": 3}}), &[], &[], "0.1.0", "v1912");
+        let v1 = Versions::new("0.1.0").tool("solver", "v1912");
+        let base = summarize(&json!({"mesh": {"level": 3}}), &[], &[], &v1);
+        let same = summarize(&json!({"mesh": {"level": 3}}), &[], &[], &v1);
         assert_eq!(fingerprint(&base), fingerprint(&same));
-        let lvl = summarize(&json!({"mesh": {"level": 4}}), &[], &[], "0.1.0", "v1912");
+        let lvl = summarize(&json!({"mesh": {"level": 4}}), &[], &[], &v1);
         assert_ne!(fingerprint(&base), fingerprint(&lvl));
         assert_eq!(
             diff(&base, &lvl)[0].to_string(),
@@ -285,17 +314,31 @@ mod tests {
             &json!({"mesh": {"level": 3}}),
             &[("controlDict".into(), "endTime 1;\nx".into())],
             &[],
-            "0.1.0",
-            "v1912",
+            &v1,
         );
         assert_eq!(
             diff(&base, &tpl)[0].to_string(),
             "template controlDict added"
         );
-        let v = summarize(&json!({"mesh": {"level": 3}}), &[], &[], "0.2.0", "v1912");
+        let v = summarize(
+            &json!({"mesh": {"level": 3}}),
+            &[],
+            &[],
+            &Versions::new("0.2.0").tool("solver", "v1912"),
+        );
         assert_eq!(
             diff(&base, &v)[0].to_string(),
             "program version changed (0.1.0 -> 0.2.0)"
+        );
+        let t = summarize(
+            &json!({"mesh": {"level": 3}}),
+            &[],
+            &[],
+            &Versions::new("0.1.0").tool("solver", "v2312"),
+        );
+        assert_eq!(
+            diff(&base, &t)[0].to_string(),
+            "solver version changed (v1912 -> v2312)"
         );
     }
 }

@@ -45,6 +45,10 @@ pub struct StageRecord {
     /// What the stage produced (paths, summary numbers), for its dependents and for reports.
     #[serde(default)]
     pub outputs: Value,
+    /// Files that must still exist for the stage to count as done (relative to the work
+    /// directory when inside it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub files: Vec<PathBuf>,
     /// Logs of the solvers this stage ran (newest attempt), in the order they ran.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub logs: Vec<PathBuf>,

@@ -1,12 +1,15 @@
 //! The planner: from the stage graph, the current fingerprints and the manifest, decide per
-//! stage whether it is done, stale (and why), pending, failed, interrupted or forced, and which
-//! stages a run executes (a stage runs when it must, or when any of its dependencies runs).
+//! stage whether it is done, stale (and why), pending, failed, interrupted, forced or missing
+//! its outputs, and which stages a run executes (a stage runs when it must, or when any of its
+//! dependencies runs).
 
-use super::fingerprint::{self, Change, Summary};
-use super::manifest::{Manifest, Status};
-use super::{GraphError, Stage, Versions};
+use super::fingerprint::{self, Change, Summary, Versions};
+use super::manifest::{Manifest, StageRecord, Status};
+use super::outputs;
+use super::{GraphError, Stage};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
+use std::path::Path;
 
 /// The state of one stage against the manifest.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -157,44 +160,18 @@ pub fn topo_order(stages: &[&dyn Stage]) -> Result<Vec<usize>, GraphError> {
     Ok(order)
 }
 
-/// Every stage that depends on `name`, directly or not, plus `name` itself.
-pub fn with_dependents(stages: &[&dyn Stage], name: &str) -> BTreeSet<String> {
-    let mut out = BTreeSet::from([name.to_string()]);
-    loop {
-        let before = out.len();
-        for s in stages {
-            if s.deps().iter().any(|d| out.contains(*d)) {
-                out.insert(s.name().to_string());
-            }
-        }
-        if out.len() == before {
-            return out;
-        }
-    }
-}
-
 /// Plan a run: per stage (in dependency order) its fingerprint and decision. `force` names
-/// stages to rerun (with their dependents). `work` is handed to [`Stage::check_outputs`].
+/// stages to rerun (with their dependents). `work` is where the recorded files of done stages
+/// must still exist ([`Stage::check_outputs`] gets it too).
 pub fn plan(
     stages: &[&dyn Stage],
     manifest: &Manifest,
     versions: &Versions,
     force: &[String],
-    work: &std::path::Path,
+    work: &Path,
 ) -> Result<Plan, GraphError> {
     let order = topo_order(stages)?;
-    for f in force {
-        if !stages.iter().any(|s| s.name() == f) {
-            return Err(GraphError::UnknownForce {
-                name: f.clone(),
-                known: stages
-                    .iter()
-                    .map(|s| s.name().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            });
-        }
-    }
+    check_force(stages, force)?;
     let forced: BTreeSet<&str> = force.iter().map(String::as_str).collect();
     let mut fps: BTreeMap<String, String> = BTreeMap::new();
     let mut runs: BTreeSet<String> = BTreeSet::new();
@@ -206,39 +183,12 @@ pub fn plan(
             .iter()
             .map(|d| (d.to_string(), fps[*d].clone()))
             .collect();
-        let summary = fingerprint::summarize(
-            &s.inputs(),
-            &s.templates(),
-            &upstream,
-            &versions.program,
-            &versions.openfoam,
-        );
+        let summary = fingerprint::summarize(&s.inputs(), &s.templates(), &upstream, versions);
         let fp = fingerprint::fingerprint(&summary);
-        let own = match manifest.stages.get(s.name()) {
-            _ if forced.contains(s.name()) => Decision::Forced,
-            None => Decision::Pending,
-            Some(r) => match &r.status {
-                Status::Running => Decision::Interrupted,
-                Status::Cancelled => Decision::Cancelled,
-                Status::Failed { reason, .. } => Decision::Failed(reason.clone()),
-                Status::Done if r.fingerprint == fp => match s.check_outputs(&r.outputs, work) {
-                    Ok(()) => Decision::Done,
-                    Err(missing) => Decision::OutputsMissing(missing),
-                },
-                Status::Done => {
-                    let changes = fingerprint::diff(&r.inputs, &summary);
-                    if changes.is_empty() {
-                        // Same keys and hashes but another fingerprint: an older hashing scheme.
-                        Decision::Stale(vec![Change::Changed {
-                            key: "fingerprint scheme".into(),
-                            old: None,
-                            new: None,
-                        }])
-                    } else {
-                        Decision::Stale(changes)
-                    }
-                }
-            },
+        let own = if forced.contains(s.name()) {
+            Decision::Forced
+        } else {
+            recorded_decision(s, manifest.stages.get(s.name()), &fp, &summary, work)
         };
         let decision = match own {
             Decision::Done => match s.deps().iter().find(|d| runs.contains(**d)) {
@@ -261,6 +211,64 @@ pub fn plan(
     Ok(Plan { stages: out })
 }
 
+/// Every name in `force` is a stage.
+fn check_force(stages: &[&dyn Stage], force: &[String]) -> Result<(), GraphError> {
+    match force
+        .iter()
+        .find(|f| !stages.iter().any(|s| s.name() == *f))
+    {
+        None => Ok(()),
+        Some(f) => Err(GraphError::UnknownForce {
+            name: f.clone(),
+            known: stages
+                .iter()
+                .map(|s| s.name().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        }),
+    }
+}
+
+/// The decision for stage `s` from its manifest record alone (its current fingerprint `fp`
+/// over `summary`), before upstream runs are taken into account.
+fn recorded_decision(
+    s: &dyn Stage,
+    record: Option<&StageRecord>,
+    fp: &str,
+    summary: &Summary,
+    work: &Path,
+) -> Decision {
+    let Some(r) = record else {
+        return Decision::Pending;
+    };
+    match &r.status {
+        Status::Running => Decision::Interrupted,
+        Status::Cancelled => Decision::Cancelled,
+        Status::Failed { reason, .. } => Decision::Failed(reason.clone()),
+        Status::Done if r.fingerprint == fp => {
+            let missing = outputs::missing_file(&r.files, work)
+                .map_or_else(|| s.check_outputs(&r.outputs, work), Err);
+            match missing {
+                Ok(()) => Decision::Done,
+                Err(what) => Decision::OutputsMissing(what),
+            }
+        }
+        Status::Done => {
+            let changes = fingerprint::diff(&r.inputs, summary);
+            if changes.is_empty() {
+                // Same keys and hashes but another fingerprint: an older hashing scheme.
+                Decision::Stale(vec![Change::Changed {
+                    key: "fingerprint scheme".into(),
+                    old: None,
+                    new: None,
+                }])
+            } else {
+                Decision::Stale(changes)
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -272,7 +280,7 @@ mod tests {
     }
 
     #[test]
-    fn dependency_order_and_dependents() {
+    fn dependency_order() {
         // Defined out of order: report first.
         let (r, f, m, g) = (
             st("report", &["flutter"]),
@@ -287,8 +295,6 @@ mod tests {
             .map(|i| stages[i].name())
             .collect();
         assert_eq!(order, ["geometry", "mesh", "flutter", "report"]);
-        let dep: Vec<String> = with_dependents(&stages, "mesh").into_iter().collect();
-        assert_eq!(dep, ["flutter", "mesh", "report"]);
     }
 
     #[test]

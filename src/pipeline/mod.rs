@@ -27,9 +27,12 @@ use crate::cfd::slopes::{self, EvalTimes, SlopeConfig};
 use crate::engine::fingerprint::{canonical_json, sha256_hex};
 use crate::engine::runner::{Job, ProgressHub};
 use crate::engine::{
-    Decision, Engine, EngineError, FnStage, Outputs, RunReport, Stage, StageContext, StageError,
+    Decision, Engine, EngineError, FnStage, RunReport, Stage, StageContext, StageError,
     StatusReport, Versions,
 };
+
+/// The recorded outputs of a stage, as JSON (the `files` key lists what must still exist).
+type Outputs = Value;
 use crate::spec::{AeroBackend, CfdSpec, MeshPreset, Spec};
 
 /// Errors before the engine starts.
@@ -119,13 +122,11 @@ impl<'a> Pipeline<'a> {
     }
 
     fn versions(&self) -> Versions {
-        Versions {
-            program: env!("CARGO_PKG_VERSION").to_string(),
-            openfoam: self
-                .foam
-                .as_ref()
-                .map_or("none".to_string(), |i| i.version.tag()),
-        }
+        let openfoam = self
+            .foam
+            .as_ref()
+            .map_or("none".to_string(), |i| i.version.tag());
+        Versions::new(env!("CARGO_PKG_VERSION")).tool("openfoam", &openfoam)
     }
 
     /// The stages of this pipeline.

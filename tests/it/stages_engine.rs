@@ -2,25 +2,24 @@
 //! planner decisions (done / stale because X / pending / failed / interrupted), --force,
 //! changing one input reruns only its dependents, failure stops downstream and resumes after
 //! the fix, a crash between a stage's output and its manifest record reruns it, the lock
-//! refuses a second process, and supervised jobs inside stages (failure tail, cancel, budget).
+//! refuses a second process, supervised jobs inside stages (failure tail, cancel), and typed
+//! stage outputs, files and errors.
 
 use pipeline::cfd::foam::log::FoamLog;
-use pipeline::engine::runner::{CoreBudget, Job, RunError, Supervision};
+use pipeline::engine::runner::{Job, Supervision};
 use pipeline::engine::{
-    Decision, Engine, EngineError, FnStage, LockError, Manifest, Stage, StageError, Status,
-    Versions, WorkLock,
+    Decision, Engine, EngineError, FnStage, LockError, Manifest, Outputs, Stage, StageContext,
+    StageError, Status, Versions, WorkLock,
 };
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::cell::RefCell;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 fn versions() -> Versions {
-    Versions {
-        program: "0.1.0".into(),
-        openfoam: "openfoam.com v1912".into(),
-    }
+    Versions::new("0.1.0").tool("openfoam", "openfoam.com v1912")
 }
 
 fn spec() -> Value {
@@ -269,15 +268,12 @@ fn template_and_version_changes_are_named() {
     // A new OpenFOAM version makes every stage stale.
     let stages = chain(&s, &ran, None);
     let refs: Vec<&dyn Stage> = stages.iter().map(|s| s as &dyn Stage).collect();
-    let v = Versions {
-        openfoam: "openfoam.org 11".into(),
-        ..versions()
-    };
+    let v = Versions::new("0.1.0").tool("openfoam", "openfoam.org 11");
     let e = Engine::new(refs, d.path(), v).unwrap();
     let p = e.plan(&[]).unwrap();
     assert_eq!(
         p.stages[0].decision.to_string(),
-        "stale because OpenFOAM version changed (openfoam.com v1912 -> openfoam.org 11)"
+        "stale because openfoam version changed (openfoam.com v1912 -> openfoam.org 11)"
     );
     assert_eq!(p.to_run().len(), 9);
 }
@@ -399,7 +395,7 @@ fn child_entry() {
                 "init",
                 &["mesh"],
                 json!({"cfd": {"steady": s["cfd"]["steady"]}}),
-                move |_| {
+                move |_| -> Result<Value, StageError> {
                     std::fs::write(w.join("init.out"), "init").unwrap();
                     std::process::abort();
                 },
@@ -490,22 +486,24 @@ fn quick() -> Supervision {
     }
 }
 
+/// A fake OpenFOAM job of a stage as the pipeline builds them: labelled `<stage>/sh`, logging
+/// into the stage's log directory, in this process's environment, its log read by the
+/// OpenFOAM watcher and SIGUSR1 as its stop signal.
+fn foam_job(ctx: &StageContext, script: &str) -> Job {
+    let job = Job::new("/bin/sh", &["-c", script], ctx.work, &ctx.log_dir)
+        .inherit_env(&[])
+        .label(&format!("{}/sh", ctx.name));
+    FoamLog::default().attach(job)
+}
+
 #[test]
 fn a_failing_solver_fails_its_stage_with_log_path_and_tail() {
     let d = tempfile::tempdir().unwrap();
     let work = d.path().to_path_buf();
     let geo = FnStage::new("geometry", &[], json!({}), |_| Ok(json!({})));
     let mesh = FnStage::new("mesh", &["geometry"], json!({}), |ctx| {
-        let job = FoamLog::default().attach(ctx.job(
-            "/bin/sh",
-            &[
-                "-c",
-                "echo 'Time = 1'; echo '--> FOAM FATAL ERROR: '; echo 'bad mesh'; exit 1",
-            ],
-            ctx.work,
-            &[],
-        ));
-        ctx.run_job(&job)?;
+        let script = "echo 'Time = 1'; echo '--> FOAM FATAL ERROR: '; echo 'bad mesh'; exit 1";
+        ctx.run_job(&foam_job(ctx, script))?;
         Ok(json!({}))
     });
     let init = FnStage::new("init", &["mesh"], json!({}), |_| Ok(json!({})));
@@ -544,8 +542,7 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     let solve = FnStage::new("morph", &[], json!({}), |ctx| {
         let script =
             "trap 'echo stopping; exit 0' USR1; while true; do echo 'Time = 0.1'; sleep 0.05; done";
-        let job = FoamLog::default().attach(ctx.job("/bin/sh", &["-c", script], ctx.work, &[]));
-        ctx.run_job(&job)?;
+        ctx.run_job(&foam_job(ctx, script))?;
         Ok(json!({}))
     });
     let after = FnStage::new("settle", &["morph"], json!({}), |_| Ok(json!({})));
@@ -575,76 +572,110 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     assert!(log.ends_with("stopping\n"), "{log}");
 }
 
-fn concurrent_wall(budget: usize) -> Duration {
-    let d = tempfile::tempdir().unwrap();
-    let work = d.path().to_path_buf();
-    let wall = RefCell::new(Duration::ZERO);
-    let cases = FnStage::new("forces", &[], json!({}), |ctx| {
-        let jobs: Vec<Job> = (0..2)
-            .map(|i| {
-                ctx.job("/bin/sh", &["-c", "sleep 0.6; echo End"], ctx.work, &[])
-                    .label(&format!("forces/aoa{i}"))
-                    .log_name(&format!("sh.aoa{i}"))
-            })
-            .collect();
-        let t = Instant::now();
-        for r in ctx.run_jobs(&jobs) {
-            r?;
-        }
-        *wall.borrow_mut() = t.elapsed();
+// ---- Typed outputs and errors. ----
+
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+struct MeshOutput {
+    cells: u64,
+    polymesh: PathBuf,
+}
+
+/// `mesh` returns a [`MeshOutput`] and declares its polyMesh file; `flutter` reads it back.
+fn typed_chain<'a>(seen: &'a RefCell<Option<MeshOutput>>) -> Vec<FnStage<'a>> {
+    let mesh = FnStage::new("mesh", &[], json!({}), |ctx| {
+        let polymesh = ctx.work.join("case/polyMesh");
+        std::fs::create_dir_all(ctx.work.join("case")).unwrap();
+        std::fs::write(&polymesh, "faces").unwrap();
+        let out = MeshOutput {
+            cells: 4400,
+            polymesh: polymesh.clone(),
+        };
+        Ok(Outputs::of(&out)?.with_files([polymesh]))
+    });
+    let flutter = FnStage::new("flutter", &["mesh"], json!({}), |ctx| {
+        *seen.borrow_mut() = Some(ctx.upstream::<MeshOutput>("mesh")?);
         Ok(json!({}))
     });
-    let mut e = Engine::new(vec![&cases], &work, versions()).unwrap();
-    e.catch_signals = false;
-    e.budget = CoreBudget::new(budget);
-    e.run(&[], &mut std::io::sink()).unwrap();
-    let dir = work.join("log/forces");
-    for i in 0..2 {
-        let log = std::fs::read_to_string(dir.join(format!("sh.aoa{i}.1.log"))).unwrap();
-        assert_eq!(log, "End\n");
-        assert!(dir.join(format!("sh.aoa{i}.latest.log")).exists());
-    }
-    wall.take()
+    vec![mesh, flutter]
 }
 
 #[test]
-fn independent_cases_run_concurrently_within_the_core_budget() {
-    let two = concurrent_wall(2);
-    assert!(two < Duration::from_millis(1100), "budget 2: {two:?}");
-    let one = concurrent_wall(1);
-    assert!(one >= Duration::from_millis(1200), "budget 1: {one:?}");
-}
-
-#[test]
-fn the_first_failing_case_stops_the_others() {
+fn typed_outputs_reach_dependents_and_their_files_are_checked() {
     let d = tempfile::tempdir().unwrap();
-    let work = d.path().to_path_buf();
-    let results = RefCell::new(Vec::new());
-    let cases = FnStage::new("forces", &[], json!({}), |ctx| {
-        let ok = FoamLog::default().attach(ctx.job(
-            "/bin/sh",
-            &["-c", "trap 'exit 0' USR1; sleep 20 & wait"],
-            ctx.work,
-            &[],
-        ));
-        let bad = ctx.job("/bin/sh", &["-c", "sleep 0.2; exit 4"], ctx.work, &[]);
-        let t = Instant::now();
-        *results.borrow_mut() = ctx.run_jobs(&[ok, bad]);
-        assert!(t.elapsed() < Duration::from_secs(10));
-        Ok(json!({}))
-    });
-    let mut e = Engine::new(vec![&cases], &work, versions()).unwrap();
-    e.catch_signals = false;
-    e.supervision = quick();
-    e.budget = CoreBudget::new(2);
-    e.run(&[], &mut std::io::sink()).unwrap();
-    let r = results.take();
-    assert!(
-        matches!(r[0], Err(RunError::Cancelled { .. })),
-        "{:?}",
-        r[0]
+    let work = d.path();
+    let seen = RefCell::new(None);
+    let stages = typed_chain(&seen);
+    engine(&stages, work)
+        .run(&[], &mut std::io::sink())
+        .unwrap();
+    let got = seen.take().unwrap();
+    assert_eq!(got.cells, 4400);
+    assert_eq!(got.polymesh, work.join("case/polyMesh"));
+    // The manifest stays readable JSON: the struct as `outputs`, the files relative.
+    let m: Value =
+        serde_json::from_str(&std::fs::read_to_string(work.join("manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(m["stages"]["mesh"]["outputs"]["cells"], 4400);
+    assert_eq!(m["stages"]["mesh"]["files"], json!(["case/polyMesh"]));
+    assert!(m["stages"]["flutter"].get("files").is_none());
+    // A deleted file reruns the stage (and its dependents).
+    std::fs::remove_file(work.join("case/polyMesh")).unwrap();
+    let st = engine(&stages, work).status().unwrap();
+    assert_eq!(
+        st.plan.stages[0].decision.to_string(),
+        "outputs missing: case/polyMesh is missing"
     );
-    assert!(matches!(r[1], Err(RunError::Failed(_))), "{:?}", r[1]);
+    assert_eq!(st.plan.to_run(), ["mesh", "flutter"]);
+}
+
+#[test]
+fn outputs_of_another_shape_name_the_stage() {
+    let d = tempfile::tempdir().unwrap();
+    let mesh = FnStage::new("mesh", &[], json!({}), |_| Ok(json!({"cells": "many"})));
+    let flutter = FnStage::new("flutter", &["mesh"], json!({}), |ctx| {
+        ctx.upstream::<MeshOutput>("mesh")?;
+        Ok(json!({}))
+    });
+    let stages = [mesh, flutter];
+    let err = engine(&stages, d.path())
+        .run(&[], &mut std::io::sink())
+        .unwrap_err();
+    let msg = error_chain(&err);
+    assert!(
+        msg.starts_with(
+            "stage flutter failed: the recorded outputs of stage `mesh` do not fit (cells: invalid type"
+        ) && msg.contains("run with --force mesh"),
+        "{msg}"
+    );
+}
+
+/// A typed cause of a stage failure.
+#[derive(Debug, thiserror::Error)]
+#[error("3 mesh checks failed")]
+struct MeshChecks {
+    failed: u32,
+}
+
+#[test]
+fn a_stage_error_keeps_its_typed_cause() {
+    let d = tempfile::tempdir().unwrap();
+    let mesh = FnStage::new("mesh", &[], json!({}), |_| {
+        Err::<Value, _>(StageError::other(MeshChecks { failed: 3 }))
+    });
+    let stages = [mesh];
+    let err = engine(&stages, d.path())
+        .run(&[], &mut std::io::sink())
+        .unwrap_err();
+    assert_eq!(err.to_string(), "stage mesh failed");
+    let stage_err = err.stage_error().unwrap();
+    assert_eq!(stage_err.to_string(), "3 mesh checks failed");
+    assert_eq!(stage_err.downcast_ref::<MeshChecks>().unwrap().failed, 3);
+    let cause = std::error::Error::source(stage_err).unwrap();
+    assert_eq!(cause.downcast_ref::<MeshChecks>().unwrap().failed, 3);
+    match &Manifest::load(d.path()).unwrap().stages["mesh"].status {
+        Status::Failed { reason, .. } => assert_eq!(reason, "3 mesh checks failed"),
+        other => panic!("{other:?}"),
+    }
 }
 
 /// An error and its sources, `: `-joined, as the CLI prints them.

@@ -1,0 +1,101 @@
+//! The errors of the stage engine: a stage's own ([`StageError`]), the stage graph's
+//! ([`GraphError`]) and a run's ([`EngineError`]).
+
+use super::outputs::UpstreamError;
+use super::runner::RunError;
+use super::{LockError, ManifestError};
+use std::io;
+use std::path::PathBuf;
+
+/// Errors of a stage's own work.
+#[derive(Debug, thiserror::Error)]
+pub enum StageError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: io::Error },
+    /// The recorded outputs of an upstream stage are missing or do not fit.
+    #[error(transparent)]
+    Upstream(#[from] UpstreamError),
+    /// The stage's outputs could not be recorded as JSON.
+    #[error("cannot record the outputs: {0}")]
+    Outputs(#[source] serde_json::Error),
+    /// Any other failure of the stage, with its typed cause ([`StageError::other`]); the
+    /// message is the cause's own (one line).
+    #[error("{0}")]
+    Other(#[source] Box<dyn std::error::Error + Send + Sync>),
+    /// Any other stage-specific failure, already phrased for the user.
+    #[error("{0}")]
+    Failed(String),
+    #[error("cancelled")]
+    Cancelled,
+}
+
+impl StageError {
+    /// A failure of the stage with its typed cause, e.g. `.map_err(StageError::other)`.
+    pub fn other(cause: impl std::error::Error + Send + Sync + 'static) -> Self {
+        StageError::Other(Box::new(cause))
+    }
+
+    /// The typed cause of an [`StageError::Other`], if it is a `T`.
+    pub fn downcast_ref<T: std::error::Error + 'static>(&self) -> Option<&T> {
+        match self {
+            StageError::Other(cause) => cause.downcast_ref::<T>(),
+            _ => None,
+        }
+    }
+
+    /// Whether the stage stopped because the run was cancelled.
+    pub(super) fn is_cancel(&self) -> bool {
+        matches!(
+            self,
+            StageError::Cancelled | StageError::Run(RunError::Cancelled { .. })
+        )
+    }
+}
+
+/// Errors of the stage graph.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GraphError {
+    #[error("stage {0} is defined twice")]
+    Duplicate(String),
+    #[error("stage {stage} depends on {dep}, which is not a stage")]
+    UnknownDep { stage: String, dep: String },
+    #[error("the stages {0} depend on each other in a cycle")]
+    Cycle(String),
+    #[error("--force {name}: no such stage (stages: {known})")]
+    UnknownForce { name: String, known: String },
+}
+
+/// Errors of the engine.
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    #[error(transparent)]
+    Graph(#[from] GraphError),
+    #[error(transparent)]
+    Manifest(#[from] ManifestError),
+    #[error(transparent)]
+    Lock(#[from] LockError),
+    #[error("cannot start the async runtime: {0}")]
+    Runtime(io::Error),
+    #[error("cannot write progress output: {0}")]
+    Output(io::Error),
+    #[error("stage {stage} failed")]
+    Stage {
+        stage: String,
+        source: Box<StageError>,
+    },
+    #[error("stage {stage} cancelled; run again to continue")]
+    Cancelled { stage: String },
+}
+
+impl EngineError {
+    /// The error of the stage that failed, if a stage failed (its `source()` is the boxed
+    /// error, which does not downcast to [`StageError`] itself).
+    pub fn stage_error(&self) -> Option<&StageError> {
+        match self {
+            EngineError::Stage { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
