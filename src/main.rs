@@ -175,18 +175,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             let dir = work_dir(&spec, &work);
             let pipeline = Pipeline::new(&spec, &file, &dir, None)
                 .with_context(|| file.display().to_string())?;
-            let status = pipeline.status()?;
-            if let Some(h) = &status.running {
-                println!(
-                    "a run is active: pid {} on {} since {}",
-                    h.pid.map_or("?".to_string(), |p| p.to_string()),
-                    h.host,
-                    h.started
-                );
-            }
-            for s in &status.plan.stages {
-                println!("{:<10} {}", s.name, s.decision);
-            }
+            print!("{}", pipeline.status()?);
             Ok(())
         }
         Command::Clean { file, work } => {

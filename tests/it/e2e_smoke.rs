@@ -102,7 +102,7 @@ fn status(spec: &Path, work: &Path) -> Vec<(String, String)> {
         .lines()
         .filter(|l| !l.starts_with("a run is active"))
         .filter_map(|l| {
-            let (name, rest) = l.split_once(' ')?;
+            let (name, rest) = l.split_once(": ")?;
             Some((name.to_string(), rest.trim().to_string()))
         })
         .collect()
