@@ -1,5 +1,6 @@
 #!/bin/sh
-# Overhead of the pipeline supervisor (src/runner) against a plain shell, on real OpenFOAM.
+# Overhead of the pipeline supervisor (src/engine/runner, with the OpenFOAM log watcher of
+# src/cfd/foam/log.rs) against a plain shell, on real OpenFOAM.
 #
 # Usage:
 #   benches/supervisor.sh [RUNS] [STEPS]       benchmark (default 5 runs, 3000 icoFoam steps)
@@ -10,7 +11,7 @@
 # dt 0.005, STEPS steps, every step prints ~10 log lines: Courant, Time, residuals,
 # ExecutionTime), then alternately runs the same two commands
 #   (a) from the shell:    blockMesh > log 2>&1; icoFoam > log 2>&1
-#   (b) supervised:        target/release/examples/supervise CASE LOGDIR blockMesh icoFoam
+#   (b) supervised:        <target>/release/examples/supervise CASE LOGDIR blockMesh icoFoam
 # (each in a fresh copy of the case, outside the timed region), and prints the wall times,
 # their medians, the ratio of the medians and the median of the per-pair ratios (each pair runs
 # back to back, so it sees about the same machine load), target: within 1 %, and the supervisor's own
@@ -19,6 +20,8 @@
 #
 # Requires: OpenFOAM at /usr/bin (Debian v1912), and the release example:
 #   cargo build --release --example supervise
+# found in $CARGO_TARGET_DIR (default: target/), or named by SUPERVISE=path/to/supervise (to
+# compare two builds).
 #
 # Results on the team's 2-vCPU VM (2026-12-14, 4000 steps = 44 000 log lines per run, the
 # machine shared with other CPU-bound jobs at load 4-6, so wall times scatter by +-30 %):
@@ -120,7 +123,7 @@ fi
 runs=${1:-5}
 steps=${2:-3000}
 here=$(cd "$(dirname "$0")/.." && pwd)
-sup=$here/target/release/examples/supervise
+sup=${SUPERVISE:-${CARGO_TARGET_DIR:-$here/target}/release/examples/supervise}
 [ -x "$sup" ] || { echo "missing $sup: run cargo build --release --example supervise" >&2; exit 2; }
 command -v icoFoam >/dev/null || { echo "OpenFOAM (icoFoam) not found" >&2; exit 2; }
 export WM_PROJECT_DIR=/usr/share/openfoam

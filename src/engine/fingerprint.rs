@@ -320,24 +320,20 @@ mod tests {
             diff(&base, &tpl)[0].to_string(),
             "template controlDict added"
         );
-        let v = summarize(
-            &json!({"mesh": {"level": 3}}),
-            &[],
-            &[],
-            &Versions::new("0.2.0").tool("solver", "v1912"),
-        );
+        let with = |program, solver| {
+            let v = Versions::new(program).tool("solver", solver);
+            diff(
+                &base,
+                &summarize(&json!({"mesh": {"level": 3}}), &[], &[], &v),
+            )[0]
+            .to_string()
+        };
         assert_eq!(
-            diff(&base, &v)[0].to_string(),
+            with("0.2.0", "v1912"),
             "program version changed (0.1.0 -> 0.2.0)"
         );
-        let t = summarize(
-            &json!({"mesh": {"level": 3}}),
-            &[],
-            &[],
-            &Versions::new("0.1.0").tool("solver", "v2312"),
-        );
         assert_eq!(
-            diff(&base, &t)[0].to_string(),
+            with("0.1.0", "v2312"),
             "solver version changed (v1912 -> v2312)"
         );
     }

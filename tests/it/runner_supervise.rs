@@ -88,6 +88,20 @@ fn read_pid(path: &Path) -> i32 {
     }
 }
 
+/// Once the script has written `self.pid` into `dir`, cancel after each of `delays_ms` in turn.
+fn cancel_after_start(dir: &Path, cancel: &CancelToken, delays_ms: &'static [u64]) {
+    let (c2, dir) = (cancel.clone(), dir.to_path_buf());
+    tokio::spawn(async move {
+        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
+            .await
+            .unwrap();
+        for ms in delays_ms {
+            tokio::time::sleep(Duration::from_millis(*ms)).await;
+            c2.cancel();
+        }
+    });
+}
+
 async fn failure_of(script: &str) -> (Reason, String, PathBuf, Duration) {
     let d = tempfile::tempdir().unwrap();
     let t = Instant::now();
@@ -254,15 +268,7 @@ async fn sigusr1_graceful_stop_writes_and_exits_zero() {
                   echo $$ > self.pid; i=0; while true; do i=$((i+1)); echo \"Time = $i\"; sleep 0.05; done";
     let job = sh(d.path(), script);
     let cancel = CancelToken::new();
-    let c2 = cancel.clone();
-    let dir = d.path().to_path_buf();
-    tokio::spawn(async move {
-        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
-            .await
-            .unwrap();
-        tokio::time::sleep(Duration::from_millis(300)).await;
-        c2.cancel();
-    });
+    cancel_after_start(d.path(), &cancel, &[300]);
     let sup = Supervision {
         stop_grace: Duration::from_secs(20),
         ..quick()
@@ -332,29 +338,15 @@ async fn escalates_to_sigkill_and_leaves_no_orphan() {
     assert!(wait_gone(child), "grandchild {child} still alive");
 }
 
-#[tokio::test]
-async fn a_second_cancel_skips_the_graceful_wait() {
-    let d = tempfile::tempdir().unwrap();
-    // Ignores USR1 (never stops gracefully) but dies on TERM.
-    let script =
-        "trap '' USR1; echo $$ > self.pid; while true; do echo 'Time = 1'; sleep 0.1; done";
-    let job = sh(d.path(), script);
-    let cancel = CancelToken::new();
-    let (c2, dir) = (cancel.clone(), d.path().to_path_buf());
-    tokio::spawn(async move {
-        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
-            .await
-            .unwrap();
-        c2.cancel();
-        tokio::time::sleep(Duration::from_millis(300)).await;
-        c2.cancel();
-    });
+/// Supervise `job` (cancelled by the caller) with a graceful wait of a minute: it must end
+/// terminated, within seconds.
+async fn terminated_without_the_graceful_wait(job: &Job, cancel: &CancelToken) {
     let sup = Supervision {
         stop_grace: Duration::from_secs(60),
         ..quick()
     };
     let t = Instant::now();
-    let r = supervise(&job, &sup, &cancel).await;
+    let r = supervise(job, &sup, cancel).await;
     assert!(
         matches!(
             r,
@@ -366,6 +358,18 @@ async fn a_second_cancel_skips_the_graceful_wait() {
         "{r:?}"
     );
     assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+}
+
+#[tokio::test]
+async fn a_second_cancel_skips_the_graceful_wait() {
+    let d = tempfile::tempdir().unwrap();
+    // Ignores USR1 (never stops gracefully) but dies on TERM.
+    let script =
+        "trap '' USR1; echo $$ > self.pid; while true; do echo 'Time = 1'; sleep 0.1; done";
+    let job = sh(d.path(), script);
+    let cancel = CancelToken::new();
+    cancel_after_start(d.path(), &cancel, &[0, 300]);
+    terminated_without_the_graceful_wait(&job, &cancel).await;
 }
 
 #[tokio::test]
@@ -529,30 +533,8 @@ async fn without_a_stop_signal_cancelling_terminates_at_once() {
     // Would survive SIGUSR1 (its trap exits 0, as a graceful stop) but not SIGTERM.
     let script = "trap 'exit 0' USR1; echo $$ > self.pid; while true; do sleep 0.05; done";
     let cancel = CancelToken::new();
-    let (c2, dir) = (cancel.clone(), d.path().to_path_buf());
-    tokio::spawn(async move {
-        tokio::task::spawn_blocking(move || read_pid(&dir.join("self.pid")))
-            .await
-            .unwrap();
-        c2.cancel();
-    });
-    let sup = Supervision {
-        stop_grace: Duration::from_secs(60),
-        ..quick()
-    };
-    let t = Instant::now();
-    let r = supervise(&plain(d.path(), script), &sup, &cancel).await;
-    assert!(
-        matches!(
-            r,
-            Err(RunError::Cancelled {
-                graceful: false,
-                ..
-            })
-        ),
-        "{r:?}"
-    );
-    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+    cancel_after_start(d.path(), &cancel, &[0]);
+    terminated_without_the_graceful_wait(&plain(d.path(), script), &cancel).await;
 }
 
 /// The error of [`Steps`].
