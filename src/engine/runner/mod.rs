@@ -18,9 +18,10 @@
 //! supervising process (the terminal signals its foreground group), which then asks each
 //! program to stop ([`cancel_on_signals`]; a second Ctrl-C terminates them without waiting).
 //!
-//! Cost: following the log and classifying its lines with the OpenFOAM watcher takes about
-//! 0.1 µs of CPU per line, i.e. ~0.8 % of icoFoam's own CPU on a 20x20 cavity that prints
-//! about 34 000 lines per CPU-second, the worst case; see `benches/supervisor.sh`.
+//! Cost: supervising icoFoam on a 20x20 cavity, which prints about 34 000 log lines per
+//! CPU-second (the worst case), with the OpenFOAM watcher classifying every line, takes
+//! 0.5-0.8 % of the solver's own CPU (0.02-0.03 s for 30 000 lines, start-up included); see
+//! `benches/supervisor.sh`.
 //!
 //! MPI: [`Job::mpi`] wraps the program in `mpirun -np N` ([`mpi`]). Open MPI puts every rank
 //! in its own process group, so the group signals reach `mpirun` only, and the stop signal is
