@@ -16,6 +16,10 @@ pub struct StageContext<'a> {
     pub work: &'a Path,
     /// Why the engine runs this stage (e.g. a stage interrupted earlier may resume its work).
     pub decision: &'a Decision,
+    /// The last attempt of this stage stopped before it completed, with the very same
+    /// fingerprint: its partial work (e.g. a solver's written time directories) may be
+    /// continued instead of redone.
+    pub resumable: bool,
     /// `<work>/log/<stage>`.
     pub log_dir: PathBuf,
     /// Recorded outputs of every completed stage (dependencies included).
@@ -41,12 +45,14 @@ impl<'a> StageContext<'a> {
         shared: &Shared<'a>,
         name: &'a str,
         decision: &'a Decision,
+        resumable: bool,
         upstream: &'a BTreeMap<String, Value>,
     ) -> Self {
         StageContext {
             name,
             work: shared.work,
             decision,
+            resumable,
             log_dir: shared.work.join("log").join(name),
             upstream,
             rt: shared.rt,

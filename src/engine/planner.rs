@@ -78,6 +78,9 @@ pub struct StagePlan {
     pub decision: Decision,
     pub fingerprint: String,
     pub summary: Summary,
+    /// The last attempt stopped before it completed (interrupted, cancelled or failed) with
+    /// the same fingerprint, so its partial work may be continued.
+    pub resumable: bool,
 }
 
 impl StagePlan {
@@ -185,11 +188,16 @@ pub fn plan(
             .collect();
         let summary = fingerprint::summarize(&s.inputs(), &s.templates(), &upstream, versions);
         let fp = fingerprint::fingerprint(&summary);
+        let record = manifest.stages.get(s.name());
         let own = if forced.contains(s.name()) {
             Decision::Forced
         } else {
-            recorded_decision(s, manifest.stages.get(s.name()), &fp, &summary, work)
+            recorded_decision(s, record, &fp, &summary, work)
         };
+        let resumable = matches!(
+            own,
+            Decision::Interrupted | Decision::Cancelled | Decision::Failed(_)
+        ) && record.is_some_and(|r| r.fingerprint == fp);
         let decision = match own {
             Decision::Done => match s.deps().iter().find(|d| runs.contains(**d)) {
                 Some(d) => Decision::Upstream(d.to_string()),
@@ -206,6 +214,7 @@ pub fn plan(
             decision,
             fingerprint: fp,
             summary,
+            resumable,
         });
     }
     Ok(Plan { stages: out })

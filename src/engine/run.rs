@@ -242,7 +242,7 @@ impl Run<'_> {
         self.upstream.remove(name);
         let t0 = Instant::now();
         let result = {
-            let ctx = StageContext::new(shared, name, &sp.decision, &self.upstream);
+            let ctx = StageContext::new(shared, name, &sp.decision, sp.resumable, &self.upstream);
             let r = stage.run(&ctx);
             record.logs = ctx.take_logs();
             r
