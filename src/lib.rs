@@ -16,6 +16,7 @@
 //! - [`study`]: studies of many cases (the grid convergence index of a mesh study).
 
 pub mod atomic;
+pub mod build;
 pub mod cfd;
 pub mod engine;
 pub mod physics;

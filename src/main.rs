@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
+use pipeline::pipeline::setup::Setup;
 use pipeline::pipeline::{Options, Pipeline};
 use pipeline::results::SummaryRow;
 use pipeline::spec::{AeroBackend, Spec};
@@ -144,10 +145,10 @@ fn dispatch(cli: Cli) -> Result<()> {
                 );
             }
             let t0 = std::time::Instant::now();
-            let pipeline = Pipeline::new(&spec, &file, &dir, aero.map(Into::into))
+            let setup = Setup::resolve(&spec, &file, aero.map(Into::into))?;
+            let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
                 .with_context(|| file.display().to_string())?;
             let opts = Options {
-                backend: aero.map(Into::into),
                 force,
                 progress: true,
                 catch_signals: true,
@@ -173,7 +174,8 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Status { file, work } => {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
-            let pipeline = Pipeline::new(&spec, &file, &dir, None)
+            let setup = Setup::resolve(&spec, &file, None)?;
+            let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
                 .with_context(|| file.display().to_string())?;
             print!("{}", pipeline.status()?);
             Ok(())

@@ -287,11 +287,28 @@ pub fn derive(
     pair: Option<(&History, f64)>,
 ) -> Result<Derived, SlopeError> {
     let forces = force_rows(history, cfg)?;
+    let pair_rows = match pair {
+        Some((h2, alpha2_deg)) => Some((force_rows(h2, cfg)?, alpha2_deg)),
+        None => None,
+    };
+    let second = pair_rows.as_ref().map(|(r, a)| (r.as_slice(), *a));
+    let slopes = slope_rows(&forces, cfg, second)?;
+    Ok(Derived { forces, slopes })
+}
+
+/// C_L and a(t) at the evaluation times from the rows of `forces.csv` of one run (`pair =
+/// None`, a = C_L/α) or of a pair of runs (`pair = Some((rows2, alpha2_deg))`, a = ΔC_L/Δα).
+pub fn slope_rows(
+    forces: &[ForceRow],
+    cfg: &SlopeConfig,
+    pair: Option<(&[ForceRow], f64)>,
+) -> Result<Vec<SlopeRow>, SlopeError> {
+    check(cfg)?;
     let (Some(first), Some(last)) = (forces.first(), forces.last()) else {
         return Err(SlopeError::Empty);
     };
     let at = eval_times(&cfg.eval, first.time_s, last.time_s)?;
-    let cl1 = smoothed_cl(&forces, cfg.window_s, &at)?;
+    let cl1 = smoothed_cl(forces, cfg.window_s, &at)?;
     let a1 = cfg.alpha_deg.to_radians();
     let slope: Vec<f64> = match pair {
         None => {
@@ -304,7 +321,7 @@ pub fn derive(
             }
             cl1.iter().map(|&c| slope_single(c, a1)).collect()
         }
-        Some((h2, alpha2_deg)) => {
+        Some((rows2, alpha2_deg)) => {
             let a2 = alpha2_deg.to_radians();
             if !(a2 - a1).is_finite() || a2 == a1 {
                 return Err(SlopeError::BadInput {
@@ -313,15 +330,14 @@ pub fn derive(
                     expected: "expected an angle different from the first run's",
                 });
             }
-            let rows2 = force_rows(h2, cfg)?;
-            let cl2 = smoothed_cl(&rows2, cfg.window_s, &at)?;
+            let cl2 = smoothed_cl(rows2, cfg.window_s, &at)?;
             cl1.iter()
                 .zip(&cl2)
                 .map(|(&c1, &c2)| slope_pair(c1, a1, c2, a2))
                 .collect()
         }
     };
-    let slopes = at
+    Ok(at
         .iter()
         .zip(cl1.iter().zip(&slope))
         .map(|(&t, (&cl, &a))| SlopeRow {
@@ -331,8 +347,7 @@ pub fn derive(
             slope_per_rad: a,
             phase: cfg.schedule.phase(t),
         })
-        .collect();
-    Ok(Derived { forces, slopes })
+        .collect())
 }
 
 #[cfg(test)]

@@ -6,9 +6,9 @@ use serde::Serialize;
 use crate::physics::flutter::{self, FlutterError, StateInput, StateResult};
 use crate::physics::structure::StructureError;
 use crate::pipeline::model;
+use crate::pipeline::setup::FlutterSetup;
 use crate::results::summary::change_pct;
 use crate::results::{FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow};
-use crate::spec::Spec;
 
 /// Errors of the flutter stage, naming the variant and state.
 #[derive(Debug, thiserror::Error)]
@@ -55,25 +55,25 @@ pub struct VariantResult {
     pub states: Vec<SolvedState>,
 }
 
-/// Solve every variant at every morph state of the spec.
-pub fn sweep(spec: &Spec) -> Result<Vec<VariantResult>, AnalysisError> {
-    let ps = spec.extensions();
-    let flight = model::flight(spec);
-    let settings = model::solver_settings(spec);
-    let threads = spec.flutter.threads.unwrap_or(0);
+/// Solve every variant at every morph state of the setup.
+pub fn sweep(setup: &FlutterSetup) -> Result<Vec<VariantResult>, AnalysisError> {
+    let ps = &setup.extensions;
+    let first = setup.variants.first().map_or("", |v| v.name.as_str());
     // The structure does not depend on the variant: assemble each state once.
     let mut modals = Vec::with_capacity(ps.len());
-    for &p in &ps {
-        let m = model::modal_model(spec, p).map_err(|source| AnalysisError::Structure {
-            variant: spec.aero[0].name.clone(),
-            p,
-            source,
-        })?;
+    for &p in ps {
+        let m = setup
+            .modal_model(p)
+            .map_err(|source| AnalysisError::Structure {
+                variant: first.to_string(),
+                p,
+                source,
+            })?;
         modals.push(m);
     }
-    let mut out = Vec::with_capacity(spec.aero.len());
-    for a in &spec.aero {
-        let aero = model::aero_settings(a);
+    let mut out = Vec::with_capacity(setup.variants.len());
+    for a in &setup.variants {
+        let aero = a.settings(None);
         let inputs: Vec<StateInput> = modals
             .iter()
             .map(|m| StateInput {
@@ -81,7 +81,7 @@ pub fn sweep(spec: &Spec) -> Result<Vec<VariantResult>, AnalysisError> {
                 aero: aero.clone(),
             })
             .collect();
-        let results = flutter::solve_states(&inputs, &flight, &settings, threads);
+        let results = flutter::solve_states(&inputs, &setup.flight, &setup.solver, setup.threads);
         let mut states = Vec::with_capacity(ps.len());
         for (&p, r) in ps.iter().zip(results) {
             let result = r.map_err(|source| AnalysisError::Flutter {
@@ -91,7 +91,7 @@ pub fn sweep(spec: &Spec) -> Result<Vec<VariantResult>, AnalysisError> {
             })?;
             states.push(SolvedState {
                 p,
-                span_m: model::semi_span(spec, p),
+                span_m: setup.structure.semi_span(p),
                 result,
             });
         }
@@ -168,17 +168,20 @@ pub struct Written {
     pub summary_json: std::path::PathBuf,
 }
 
-/// Write `flutter_summary.csv`, `vg.csv` and `summary.json` into `results_dir`.
-pub fn write(
+/// Write `flutter_summary.csv`, `vg.csv` and `summary.json` into `results_dir`; `inputs` is
+/// what was solved (recorded in `summary.json` as `spec`), `provenance` where it came from.
+pub fn write<S: Serialize>(
     results_dir: &std::path::Path,
-    spec: &Spec,
+    name: &str,
+    inputs: &S,
+    provenance: &crate::results::Provenance,
     results: &[VariantResult],
 ) -> Result<Written, crate::results::ResultsError> {
     let rows = summary_rows(results);
     let written = Written {
         summary_csv: crate::results::write_rows(results_dir, &rows)?,
         vg_csv: crate::results::write_rows(results_dir, &vg_rows(results))?,
-        summary_json: results_dir.join(Summary::<&Spec>::FILE),
+        summary_json: results_dir.join(Summary::<()>::FILE),
     };
     let variants = results
         .iter()
@@ -205,9 +208,10 @@ pub fn write(
         })
         .collect();
     let summary = Summary {
-        pipeline: spec.name.clone(),
-        program_version: env!("CARGO_PKG_VERSION").to_string(),
-        spec,
+        pipeline: name.to_string(),
+        program_version: crate::build::identity(),
+        provenance: Some(provenance.clone()),
+        spec: inputs,
         variants,
     };
     crate::results::write_json(&written.summary_json, &summary)?;
@@ -218,71 +222,91 @@ pub fn write(
 // CFD coupling: flutter during and after the morph
 // ---------------------------------------------------------------------------------------
 
-/// Flutter at each evaluation time: the structure at the span of that time (the final span
-/// after the morph), the aerodynamics of the spec's first variant with the CFD slope, and the
-/// same with the thin-airfoil slope, side by side.
+/// The CFD side of the coupling: the morph and the free stream the slopes were measured in.
+#[derive(Debug, Clone, Copy)]
+pub struct CfdFlow<'a> {
+    /// The morph kinematics.
+    pub schedule: &'a crate::physics::morph::MorphSchedule,
+    /// CFD density, kg/m³.
+    pub rho: f64,
+    /// CFD free-stream speed, m/s.
+    pub speed: f64,
+    /// CFD mean chord, m.
+    pub mean_chord: f64,
+}
+
+/// Flutter at each evaluation time for every aerodynamic variant: the structure at the span
+/// of that time (the final span after the morph), each variant's aerodynamic model with the
+/// CFD slope, and the same with the thin-airfoil slope, side by side.
 pub fn flutter_vs_time(
-    spec: &Spec,
-    schedule: &crate::physics::morph::MorphSchedule,
-    rho: f64,
-    speed: f64,
-    mean_chord: f64,
+    setup: &FlutterSetup,
+    cfd: CfdFlow<'_>,
     samples: &[SlopeRow],
 ) -> Result<Vec<FlutterTimeRow>, AnalysisError> {
-    let variant = &spec.aero[0];
-    let flight = model::flight(spec);
-    let settings = model::solver_settings(spec);
-    let mut inputs = Vec::with_capacity(2 * samples.len());
+    let first = setup.variants.first().map_or("", |v| v.name.as_str());
+    let mut modals = Vec::with_capacity(samples.len());
     for s in samples {
-        let p = schedule.extension(s.time_s);
-        let modal = model::modal_model(spec, p).map_err(|source| AnalysisError::Structure {
-            variant: variant.name.clone(),
-            p,
-            source,
-        })?;
-        for slope in [s.slope_per_rad, model::THIN_AIRFOIL_SLOPE] {
-            let aero = crate::physics::aero::AeroSettings {
-                model: model::aero_model(variant),
-                lift_slope: crate::physics::aero::LiftSlope::Constant { value: slope },
-                time: Some(s.time_s),
-            };
-            inputs.push(StateInput {
-                modal: modal.clone(),
-                aero,
-            });
+        let p = cfd.schedule.extension(s.time_s);
+        let modal = setup
+            .modal_model(p)
+            .map_err(|source| AnalysisError::Structure {
+                variant: first.to_string(),
+                p,
+                source,
+            })?;
+        modals.push(modal);
+    }
+    let mut inputs = Vec::with_capacity(2 * samples.len() * setup.variants.len());
+    for variant in &setup.variants {
+        for (s, modal) in samples.iter().zip(&modals) {
+            for slope in [s.slope_per_rad, model::THIN_AIRFOIL_SLOPE] {
+                let aero = crate::physics::aero::AeroSettings {
+                    model: variant.model,
+                    lift_slope: crate::physics::aero::LiftSlope::Constant { value: slope },
+                    time: Some(s.time_s),
+                };
+                inputs.push(StateInput {
+                    modal: modal.clone(),
+                    aero,
+                });
+            }
         }
     }
-    let threads = spec.flutter.threads.unwrap_or(0);
-    let results = flutter::solve_states(&inputs, &flight, &settings, threads);
-    let q = 0.5 * rho * speed * speed;
-    let mut rows = Vec::with_capacity(samples.len());
-    for (s, pair) in samples.iter().zip(results.chunks(2)) {
-        let p = schedule.extension(s.time_s);
-        let get = |i: usize| match &pair[i] {
-            Ok(r) => Ok(r.flutter),
-            Err(e) => Err(AnalysisError::Flutter {
+    let results = flutter::solve_states(&inputs, &setup.flight, &setup.solver, setup.threads);
+    let q = 0.5 * cfd.rho * cfd.speed * cfd.speed;
+    let mut rows = Vec::with_capacity(samples.len() * setup.variants.len());
+    let mut pairs = results.chunks(2);
+    for variant in &setup.variants {
+        for (s, pair) in samples.iter().zip(pairs.by_ref()) {
+            let p = cfd.schedule.extension(s.time_s);
+            let get = |i: usize| match &pair[i] {
+                Ok(r) => Ok(r.flutter),
+                Err(e) => Err(AnalysisError::Flutter {
+                    variant: variant.name.clone(),
+                    p,
+                    source: e.clone(),
+                }),
+            };
+            let with_cfd = get(0)?;
+            let thin = get(1)?;
+            rows.push(FlutterTimeRow {
                 variant: variant.name.clone(),
+                time_s: s.time_s,
+                phase: s.phase,
+                span_m: s.span_m,
                 p,
-                source: e.clone(),
-            }),
-        };
-        let cfd = get(0)?;
-        let thin = get(1)?;
-        rows.push(FlutterTimeRow {
-            time_s: s.time_s,
-            phase: s.phase,
-            span_m: s.span_m,
-            p,
-            structural_span_m: model::semi_span(spec, p),
-            lift_n: s.cl * q * schedule.planform_area(mean_chord, s.time_s),
-            cl: s.cl,
-            cfd_slope_per_rad: s.slope_per_rad,
-            flutter_speed_cfd_m_s: cfd.map(|f| f.speed),
-            flutter_frequency_cfd_hz: cfd.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
-            flutter_speed_thin_airfoil_m_s: thin.map(|f| f.speed),
-            flutter_frequency_thin_airfoil_hz: thin
-                .map(|f| f.frequency_rad_s / std::f64::consts::TAU),
-        });
+                structural_span_m: setup.structure.semi_span(p),
+                lift_n: s.cl * q * cfd.schedule.planform_area(cfd.mean_chord, s.time_s),
+                cl: s.cl,
+                cfd_slope_per_rad: s.slope_per_rad,
+                flutter_speed_cfd_m_s: with_cfd.map(|f| f.speed),
+                flutter_frequency_cfd_hz: with_cfd
+                    .map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+                flutter_speed_thin_airfoil_m_s: thin.map(|f| f.speed),
+                flutter_frequency_thin_airfoil_hz: thin
+                    .map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+            });
+        }
     }
     Ok(rows)
 }

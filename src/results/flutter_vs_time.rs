@@ -5,9 +5,11 @@ use serde::{Deserialize, Serialize};
 use super::CsvFile;
 use crate::physics::morph::Phase;
 
-/// One row of `flutter_vs_time.csv`: one evaluation time.
+/// One row of `flutter_vs_time.csv`: one aerodynamic variant at one evaluation time.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct FlutterTimeRow {
+    /// The aerodynamic variant (the spec's `aero[].name`).
+    pub variant: String,
     /// Time from the start of the morph, s.
     pub time_s: f64,
     /// `morph` (structure and aerodynamics vary) or `settle` (only the aerodynamics).

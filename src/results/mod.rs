@@ -12,6 +12,7 @@
 mod file;
 pub mod flutter_vs_time;
 pub mod forces;
+pub mod provenance;
 pub mod slopes;
 pub mod summary;
 pub mod summary_json;
@@ -22,6 +23,7 @@ pub use file::{
 };
 pub use flutter_vs_time::FlutterTimeRow;
 pub use forces::ForceRow;
+pub use provenance::Provenance;
 pub use slopes::SlopeRow;
 pub use summary::SummaryRow;
 pub use summary_json::{Summary, VariantSummary};

@@ -12,8 +12,11 @@ use super::SummaryRow;
 pub struct Summary<S = serde_json::Value> {
     /// Pipeline name.
     pub pipeline: String,
-    /// Program version that produced it.
+    /// Program version and build identity that produced it.
     pub program_version: String,
+    /// Where the results came from (backend, versions, mesh, recording, date, command).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<super::Provenance>,
     /// The spec of the run.
     pub spec: S,
     /// Per variant: the baseline and the per-state summary.
@@ -52,6 +55,7 @@ mod tests {
         let summary = Summary {
             pipeline: "s".into(),
             program_version: "0.1.0".into(),
+            provenance: None,
             spec: &spec,
             variants: vec![VariantSummary {
                 name: "qs".into(),

@@ -85,15 +85,10 @@ mod tests {
     }
 
     #[test]
-    fn shipped_cfd_specs_resolve_to_the_case_the_stages_ran_before() {
+    fn shipped_cfd_specs_find_their_recordings() {
         for name in ["span_extension", "span_extension_smoke"] {
             let (spec, path) = shipped(name);
-            let setup = Setup::resolve(&spec, &path, None).unwrap();
-            let cfd = setup.cfd.unwrap();
-            assert_eq!(
-                cfd.case,
-                crate::pipeline::case_params(spec.cfd.as_ref().unwrap())
-            );
+            let cfd = Setup::resolve(&spec, &path, None).unwrap().cfd.unwrap();
             assert_eq!(
                 cfd.recording.dir,
                 path.parent().unwrap().join("../openfoam_cases").join(name)

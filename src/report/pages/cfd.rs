@@ -28,30 +28,60 @@ pub fn lift_figure(name: &str, forces: &[ForceRow]) -> LiftPlot {
     }
 }
 
-/// Fig 7: flutter speed against time with the CFD and the thin-airfoil slopes.
+/// Fig 7: flutter speed against time with the CFD and the thin-airfoil slopes, per
+/// aerodynamic variant (named in the legend when there are several).
 pub fn flutter_time_figure(
     name: &str,
     morph_end_s: f64,
     flutter: &[FlutterTimeRow],
 ) -> FlutterTimePlot {
-    let series = |label: &str, f: fn(&FlutterTimeRow) -> Option<f64>| Series {
-        label: label.to_string(),
-        points: flutter.iter().map(|r| (r.time_s, f(r))).collect(),
-    };
+    let variants = variants(flutter);
+    let mut series = Vec::new();
+    for v in &variants {
+        let mine: Vec<&FlutterTimeRow> = flutter.iter().filter(|r| &r.variant == v).collect();
+        let label = |what: &str| match variants.len() {
+            1 => what.to_string(),
+            _ => format!("{v}: {what}"),
+        };
+        let one = |label: String, f: fn(&FlutterTimeRow) -> Option<f64>| Series {
+            label,
+            points: mine.iter().map(|r| (r.time_s, f(r))).collect(),
+        };
+        series.push(one(label("CFD lift-curve slope"), |r| {
+            r.flutter_speed_cfd_m_s
+        }));
+        series.push(one(label("thin-airfoil slope 2π"), |r| {
+            r.flutter_speed_thin_airfoil_m_s
+        }));
+    }
     FlutterTimePlot {
         title: format!("{name}: flutter speed during and after the morph"),
-        series: vec![
-            series("CFD lift-curve slope", |r| r.flutter_speed_cfd_m_s),
-            series("thin-airfoil slope 2π", |r| {
-                r.flutter_speed_thin_airfoil_m_s
-            }),
-        ],
+        series,
         morph_end_s,
     }
 }
 
-/// The table: the rows at the start of the morph, its end and the end of the settle.
+/// The variants of the rows, in first-appearance order.
+fn variants(rows: &[FlutterTimeRow]) -> Vec<String> {
+    let mut v: Vec<String> = Vec::new();
+    for r in rows {
+        if !v.contains(&r.variant) {
+            v.push(r.variant.clone());
+        }
+    }
+    v
+}
+
+/// The table: the rows at the start of the morph, its end and the end of the settle (of the
+/// first variant).
 pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
+    let first = flutter.first().map(|r| r.variant.clone());
+    let flutter: Vec<FlutterTimeRow> = flutter
+        .iter()
+        .filter(|r| Some(&r.variant) == first.as_ref())
+        .cloned()
+        .collect();
+    let flutter = flutter.as_slice();
     let pick = |row: Option<&FlutterTimeRow>, what: &str| {
         row.map(|r| {
             vec![
@@ -129,6 +159,7 @@ mod tests {
 
     fn row(time_s: f64, phase: Phase) -> FlutterTimeRow {
         FlutterTimeRow {
+            variant: "qs".into(),
             time_s,
             phase,
             span_m: 1.5 + 0.5 * (time_s / 0.8).min(1.0),

@@ -1,0 +1,156 @@
+//! `flutter`: the p-k solution. Analytical pipelines solve every aerodynamic variant at every
+//! morph state of the spec; CFD pipelines solve every variant at every evaluation time of the
+//! slopes, with the CFD slope and with the thin-airfoil slope side by side.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::cfd::slopes::SlopeConfig;
+use crate::engine::{Outputs, Stage, StageContext, StageError};
+use crate::pipeline::analysis::{self, CfdFlow};
+use crate::pipeline::setup::FlutterSetup;
+use crate::results::{FlutterTimeRow, SlopeRow};
+
+use super::provenance::provenance;
+use super::{Env, failed, inputs_under};
+
+/// The analytical `flutter` stage.
+pub struct Analytical<'a> {
+    pub env: Env<'a>,
+}
+
+/// The CFD-coupled `flutter` stage.
+pub struct Coupled<'a> {
+    pub env: Env<'a>,
+}
+
+/// Alias kept for readers of the coupled stage's outputs.
+pub type CoupledFlutter<'a> = Coupled<'a>;
+
+/// What `flutter` produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlutterOutput {
+    /// Seconds spent in the p-k solutions.
+    pub solve_seconds: f64,
+    /// Rows written (states × variants, or evaluation times × variants).
+    pub rows: usize,
+    /// Per variant, the flutter speed of the first state, m/s.
+    pub baseline: Vec<Baseline>,
+}
+
+/// The flutter speed of a variant's first state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Baseline {
+    pub variant: String,
+    pub flutter_speed_m_s: Option<f64>,
+}
+
+impl Stage for Analytical<'_> {
+    fn name(&self) -> &str {
+        "flutter"
+    }
+    fn deps(&self) -> &[&str] {
+        &[]
+    }
+    fn inputs(&self) -> Value {
+        inputs_under("flutter", &self.env.setup.flutter)
+    }
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
+        let setup = self.env.setup;
+        let t0 = std::time::Instant::now();
+        let results = analysis::sweep(&setup.flutter).map_err(failed)?;
+        let solve_seconds = t0.elapsed().as_secs_f64();
+        let written = analysis::write(
+            &self.env.results_dir(),
+            &setup.name,
+            &setup.flutter,
+            &provenance(&self.env, ctx),
+            &results,
+        )
+        .map_err(failed)?;
+        let rows = analysis::summary_rows(&results);
+        let first_p = rows.first().map(|r| r.p);
+        let out = FlutterOutput {
+            solve_seconds,
+            rows: rows.len(),
+            baseline: rows
+                .iter()
+                .filter(|r| Some(r.p) == first_p)
+                .map(|r| Baseline {
+                    variant: r.variant.clone(),
+                    flutter_speed_m_s: r.flutter_speed_m_s,
+                })
+                .collect(),
+        };
+        Ok(Outputs::of(&out)?.with_files([
+            written.summary_csv,
+            written.vg_csv,
+            written.summary_json,
+        ]))
+    }
+}
+
+/// What the coupled `flutter` stage read: the flutter problem and the CFD flow the slopes
+/// were measured in.
+#[derive(Serialize)]
+struct CoupledInputs<'a> {
+    flutter: &'a FlutterSetup,
+    cfd: CfdSide<'a>,
+}
+
+#[derive(Serialize)]
+struct CfdSide<'a> {
+    slopes: &'a SlopeConfig,
+}
+
+impl Stage for Coupled<'_> {
+    fn name(&self) -> &str {
+        "flutter"
+    }
+    fn deps(&self) -> &[&str] {
+        &["slopes"]
+    }
+    fn inputs(&self) -> Value {
+        let Ok(cfd) = self.env.cfd() else {
+            return Value::Null;
+        };
+        let i = CoupledInputs {
+            flutter: &self.env.setup.flutter,
+            cfd: CfdSide {
+                slopes: &cfd.slopes,
+            },
+        };
+        serde_json::to_value(&i).unwrap_or(Value::Null)
+    }
+    fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
+        let cfd = self.env.cfd()?;
+        let dir = self.env.results_dir();
+        let slopes: Vec<SlopeRow> = crate::results::read_rows(&dir).map_err(failed)?;
+        let s = &cfd.slopes;
+        let flow = CfdFlow {
+            schedule: &s.schedule,
+            rho: s.rho,
+            speed: s.speed,
+            mean_chord: s.mean_chord,
+        };
+        let t0 = std::time::Instant::now();
+        let rows: Vec<FlutterTimeRow> =
+            analysis::flutter_vs_time(&self.env.setup.flutter, flow, &slopes).map_err(failed)?;
+        let solve_seconds = t0.elapsed().as_secs_f64();
+        let path = crate::results::write_rows(&dir, &rows).map_err(failed)?;
+        let first_t = rows.first().map(|r| r.time_s);
+        let out = FlutterOutput {
+            solve_seconds,
+            rows: rows.len(),
+            baseline: rows
+                .iter()
+                .filter(|r| Some(r.time_s) == first_t)
+                .map(|r| Baseline {
+                    variant: r.variant.clone(),
+                    flutter_speed_m_s: r.flutter_speed_cfd_m_s,
+                })
+                .collect(),
+        };
+        Ok(Outputs::of(&out)?.with_files([path]))
+    }
+}

@@ -1,0 +1,181 @@
+//! `forces`: the force history from the run's source (the OpenFOAM case, a canned recording
+//! read in place, or the synthetic stub), stitched once and written as the rows of
+//! `results/forces.csv` (lift and C_L with the instantaneous planform area).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::cfd::forces::ForceQuery;
+use crate::cfd::forces::canned::Recording;
+use crate::cfd::forces::source::{ForceSource, OpenFoamCase, Origin};
+use crate::cfd::forces::stub::{Stub, StubConfig};
+use crate::cfd::slopes;
+use crate::engine::fingerprint::{canonical_json, sha256_hex};
+use crate::engine::{Outputs, Stage, StageContext, StageError};
+use crate::physics::morph::MorphSchedule;
+use crate::results::ForceRow;
+use crate::spec::AeroBackend;
+
+use super::{Env, failed, inputs_under};
+
+/// The `forces` stage.
+pub struct Forces<'a> {
+    pub env: Env<'a>,
+}
+
+/// What `forces` read: where the history comes from, and what turns forces into lift and
+/// C_L.
+#[derive(Serialize)]
+struct Inputs<'a> {
+    source: Source<'a>,
+    lift: LiftInputs<'a>,
+}
+
+/// The source of the history, by backend (a recording by its content, not its path).
+#[derive(Serialize)]
+#[serde(tag = "backend", rename_all = "lowercase")]
+enum Source<'a> {
+    Openfoam,
+    Canned { content: Option<String> },
+    Stub { stub: &'a StubConfig },
+}
+
+#[derive(Serialize)]
+struct LiftInputs<'a> {
+    rho: f64,
+    speed: f64,
+    mean_chord: f64,
+    schedule: &'a MorphSchedule,
+    lift_direction: [f64; 3],
+}
+
+/// What `forces` produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ForcesOutput {
+    /// Rows of the stitched history.
+    pub rows: usize,
+    /// Files (segments) stitched.
+    pub segments: usize,
+    /// First and last time, s.
+    pub first_time: Option<f64>,
+    pub last_time: Option<f64>,
+    /// What was accepted with a caveat.
+    pub warnings: Vec<String>,
+    /// Where the history came from (`backend` and its details), as recorded.
+    pub origin: Value,
+}
+
+impl Forces<'_> {
+    fn source(&self) -> Result<Box<dyn ForceSource + '_>, StageError> {
+        let cfd = self.env.cfd()?;
+        Ok(match cfd.backend {
+            AeroBackend::Openfoam => Box::new(OpenFoamCase {
+                case_dir: self.env.case()?.layout.unsteady.clone(),
+            }),
+            AeroBackend::Canned => Box::new(Recording::new(&cfd.recording.dir)),
+            AeroBackend::Stub => Box::new(Stub {
+                schedule: cfd.schedule(),
+                config: cfd.stub.clone(),
+            }),
+        })
+    }
+}
+
+impl Stage for Forces<'_> {
+    fn name(&self) -> &str {
+        "forces"
+    }
+    fn deps(&self) -> &[&str] {
+        match self.env.setup.cfd.as_ref().map(|c| c.backend) {
+            Some(AeroBackend::Openfoam) => &["settle"],
+            _ => &[],
+        }
+    }
+    fn inputs(&self) -> Value {
+        let Ok(cfd) = self.env.cfd() else {
+            return Value::Null;
+        };
+        let source = match cfd.backend {
+            AeroBackend::Openfoam => Source::Openfoam,
+            AeroBackend::Canned => Source::Canned {
+                content: content_hash(&cfd.recording.dir),
+            },
+            AeroBackend::Stub => Source::Stub { stub: &cfd.stub },
+        };
+        let s = &cfd.slopes;
+        let lift = LiftInputs {
+            rho: s.rho,
+            speed: s.speed,
+            mean_chord: s.mean_chord,
+            schedule: &s.schedule,
+            lift_direction: s.lift_direction,
+        };
+        inputs_under("cfd", &Inputs { source, lift })
+    }
+    fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
+        let cfd = self.env.cfd()?;
+        let sourced = self
+            .source()?
+            .read(&ForceQuery::default())
+            .map_err(failed)?;
+        if let Origin::Canned {
+            provenance_file,
+            provenance,
+            ..
+        } = &sourced.origin
+        {
+            eprintln!(
+                "forces: replaying {} ({}, {})",
+                provenance_file.display(),
+                provenance.openfoam_version,
+                provenance.mesh
+            );
+        }
+        let history = &sourced.history;
+        let warnings: Vec<String> = history.warnings.iter().map(|w| w.to_string()).collect();
+        for w in &warnings {
+            eprintln!("forces: warning: {w}");
+        }
+        let rows: Vec<ForceRow> = slopes::force_rows(history, &cfd.slopes).map_err(failed)?;
+        let path = crate::results::write_rows(&self.env.results_dir(), &rows).map_err(failed)?;
+        let out = ForcesOutput {
+            rows: history.len(),
+            segments: history.segments.len(),
+            first_time: history.time.first().copied(),
+            last_time: history.time.last().copied(),
+            warnings,
+            origin: serde_json::to_value(&sourced.origin).map_err(StageError::Outputs)?,
+        };
+        Ok(Outputs::of(&out)?.with_files([path]))
+    }
+}
+
+/// Content hash of a recording directory (relative file names and their bytes; symbolic
+/// links are not followed), so a changed recording reruns the forces stage whatever path
+/// names it.
+fn content_hash(dir: &Path) -> Option<String> {
+    let mut entries: BTreeMap<String, String> = BTreeMap::new();
+    for e in walkdir::WalkDir::new(dir)
+        .follow_links(false)
+        .into_iter()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_type().is_file())
+    {
+        let rel = e
+            .path()
+            .strip_prefix(dir)
+            .ok()?
+            .to_string_lossy()
+            .into_owned();
+        let bytes = std::fs::read(e.path()).ok()?;
+        entries.insert(rel, sha256_hex(&bytes));
+    }
+    if entries.is_empty() {
+        return None;
+    }
+    let v = serde_json::to_value(&entries).ok()?;
+    Some(sha256_hex(canonical_json(&v).as_bytes()))
+}

@@ -1,0 +1,94 @@
+//! `mesh`: blockMesh, surface features, snappyHexMesh and checkMesh in the steady case; a new
+//! mesh removes everything computed on the old one.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::cfd::foam::Stage as FoamStage;
+use crate::cfd::foam::case as foamcase;
+use crate::engine::{Outputs, Stage, StageContext, StageError};
+use crate::pipeline::setup::cfd::{MeshInputs, WingInputs};
+
+use super::solve::foam_job;
+use super::{Env, failed, inputs_under, remove_dir};
+
+/// The `mesh` stage.
+pub struct Mesh<'a> {
+    pub env: Env<'a>,
+}
+
+/// What `mesh` read: the wing, the span it must reach (the domain is sized for it) and the
+/// mesh settings.
+#[derive(Serialize)]
+struct Inputs<'a> {
+    wing: &'a WingInputs,
+    morph: FinalSpan,
+    mesh: &'a MeshInputs,
+}
+
+#[derive(Serialize)]
+struct FinalSpan {
+    final_semi_span: f64,
+}
+
+/// What `mesh` produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshOutput {
+    /// Cells of the mesh, from checkMesh.
+    pub cells: Option<u64>,
+    /// checkMesh's verdict (`Mesh OK`: a failed check fails the stage).
+    pub check_mesh: Option<String>,
+}
+
+/// The mesh dictionaries (templates in the fingerprint).
+pub const TEMPLATES: &[&str] = &[
+    "blockMeshDict",
+    "snappyHexMeshDict",
+    "surfaceFeatureExtractDict",
+    "surfaceFeaturesDict",
+];
+
+impl Stage for Mesh<'_> {
+    fn name(&self) -> &str {
+        "mesh"
+    }
+    fn deps(&self) -> &[&str] {
+        &["geometry"]
+    }
+    fn inputs(&self) -> Value {
+        let i = self.env.cfd().ok().map(|c| Inputs {
+            wing: &c.inputs.wing,
+            morph: FinalSpan {
+                final_semi_span: c.inputs.morph.final_semi_span,
+            },
+            mesh: &c.inputs.mesh,
+        });
+        inputs_under("cfd", &i)
+    }
+    fn templates(&self) -> Vec<(String, String)> {
+        super::solve::templates(TEMPLATES)
+    }
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
+        let case = self.env.case()?;
+        remove_dir(&case.layout.root)?;
+        case.prepare(FoamStage::Mesh).map_err(failed)?;
+        let mut out = MeshOutput {
+            cells: None,
+            check_mesh: None,
+        };
+        for cmd in case.commands(FoamStage::Mesh) {
+            let finished = ctx.run_job(&foam_job(&self.env, ctx, &cmd, None))?;
+            if cmd.app == "checkMesh" {
+                let log =
+                    std::fs::read_to_string(&finished.log).map_err(|source| StageError::Io {
+                        path: finished.log.clone(),
+                        source,
+                    })?;
+                out.cells = Some(foamcase::check_mesh_log(&log).map_err(failed)?);
+                out.check_mesh = Some("Mesh OK".into());
+            }
+        }
+        let faces = case.layout.steady.join("constant/polyMesh/faces");
+        Ok(Outputs::of(&out)?.with_files([faces]))
+    }
+}

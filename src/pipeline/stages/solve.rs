@@ -1,0 +1,291 @@
+//! `init`, `morph` and `settle`: the OpenFOAM solver runs. Each starts afresh, or, when its
+//! last attempt stopped with the same fingerprint (killed, cancelled, failed), continues from
+//! the latest complete time directory on the write grid.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::cfd::foam::case::{self as foamcase, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS};
+use crate::cfd::foam::log::FoamLog;
+use crate::cfd::foam::{FoamCommand, Stage as FoamStage};
+use crate::engine::runner::Job;
+use crate::engine::{Outputs, Stage, StageContext, StageError};
+use crate::pipeline::setup::cfd::{Execution, FlowInputs, SolverInputs};
+
+use super::{Env, failed, inputs_under, remove_dir};
+
+/// The solver stages, in order.
+pub const SOLVER_STAGES: [FoamStage; 3] = [FoamStage::Init, FoamStage::Morph, FoamStage::Settle];
+
+/// One solver stage.
+pub struct Solve<'a> {
+    pub env: Env<'a>,
+    pub stage: FoamStage,
+}
+
+/// What a solver stage read.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Inputs<'a> {
+    Init {
+        flow: &'a FlowInputs,
+        solver: InitSolver,
+        execution: &'a Execution,
+    },
+    Morph {
+        morph: MorphSpan,
+        flow: &'a FlowInputs,
+        solver: &'a SolverInputs,
+        execution: &'a Execution,
+    },
+    Settle {
+        morph: SettleTime,
+        solver: &'a SolverInputs,
+        execution: &'a Execution,
+    },
+}
+
+#[derive(Serialize)]
+struct InitSolver {
+    init_iterations: u32,
+}
+
+#[derive(Serialize)]
+struct MorphSpan {
+    final_semi_span: f64,
+    duration: f64,
+}
+
+#[derive(Serialize)]
+struct SettleTime {
+    settle: f64,
+}
+
+/// What a solver stage produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolveOutput {
+    /// The latest complete time (the iteration number for `init`).
+    pub end_time: Option<f64>,
+    /// Whether the stage continued an interrupted attempt.
+    pub resumed: bool,
+}
+
+impl Solve<'_> {
+    fn templates_of(&self) -> &'static [&'static str] {
+        match self.stage {
+            FoamStage::Init => &[
+                "controlDict",
+                "fvSchemes",
+                "fvSolution",
+                "U",
+                "p",
+                "nut",
+                "nuTilda",
+                "turbulenceProperties",
+                "transportProperties",
+                "decomposeParDict",
+            ],
+            FoamStage::Morph => &[
+                "controlDict",
+                "fvSchemes",
+                "fvSolution",
+                "dynamicMeshDict",
+                "pointMotionU",
+            ],
+            _ => &["controlDict", "dynamicMeshDict"],
+        }
+    }
+}
+
+impl Stage for Solve<'_> {
+    fn name(&self) -> &str {
+        match self.stage {
+            FoamStage::Init => "init",
+            FoamStage::Morph => "morph",
+            FoamStage::Settle => "settle",
+            FoamStage::Mesh => "mesh",
+        }
+    }
+    fn deps(&self) -> &[&str] {
+        match self.stage {
+            FoamStage::Init => &["mesh"],
+            FoamStage::Morph => &["init"],
+            _ => &["morph"],
+        }
+    }
+    fn inputs(&self) -> Value {
+        let Ok(c) = self.env.cfd() else {
+            return Value::Null;
+        };
+        let (i, e) = (&c.inputs, &c.execution);
+        let inputs = match self.stage {
+            FoamStage::Init => Inputs::Init {
+                flow: &i.flow,
+                solver: InitSolver {
+                    init_iterations: i.solver.init_iterations,
+                },
+                execution: e,
+            },
+            FoamStage::Morph => Inputs::Morph {
+                morph: MorphSpan {
+                    final_semi_span: i.morph.final_semi_span,
+                    duration: i.morph.duration,
+                },
+                flow: &i.flow,
+                solver: &i.solver,
+                execution: e,
+            },
+            _ => Inputs::Settle {
+                morph: SettleTime {
+                    settle: i.morph.settle,
+                },
+                solver: &i.solver,
+                execution: e,
+            },
+        };
+        inputs_under("cfd", &inputs)
+    }
+    fn templates(&self) -> Vec<(String, String)> {
+        templates(self.templates_of())
+    }
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
+        let case = self.env.case()?;
+        let cfd = self.env.cfd()?;
+        let l = &case.layout;
+        let morph = &cfd.inputs.morph;
+        let (dir, fields, start, end) = match self.stage {
+            FoamStage::Init => (
+                &l.steady,
+                STEADY_FIELDS,
+                0.0,
+                f64::from(cfd.inputs.solver.init_iterations),
+            ),
+            FoamStage::Morph => (&l.unsteady, MORPH_FIELDS, 0.0, morph.duration),
+            _ => (
+                &l.unsteady,
+                SETTLE_FIELDS,
+                morph.duration,
+                morph.duration + morph.settle,
+            ),
+        };
+        let resuming = ctx.resumable;
+        if resuming {
+            let grid = match self.stage {
+                FoamStage::Init => end,
+                _ => cfd.inputs.solver.write_interval,
+            };
+            let (from, dropped) =
+                foamcase::rewind_to_write_grid(dir, fields, start, grid).map_err(failed)?;
+            for d in dropped {
+                eprintln!(
+                    "{}: discarded {} (restarting from t = {from})",
+                    ctx.name,
+                    d.display()
+                );
+            }
+        } else {
+            self.start_afresh(start)?;
+        }
+        case.prepare(self.stage).map_err(failed)?;
+        let cmds = if resuming {
+            case.resume_commands(self.stage).map_err(failed)?
+        } else {
+            case.commands(self.stage)
+        };
+        let mut last = None;
+        for cmd in cmds {
+            let is_solver = cmd.app == case.names.steady_solver.app
+                || cmd.app == case.names.unsteady_solver.app;
+            let span = is_solver.then_some((start, end));
+            let f = ctx.run_job(&foam_job(&self.env, ctx, &cmd, span))?;
+            if is_solver {
+                last = f.last_time;
+            }
+        }
+        let reached = foamcase::latest_complete_time(dir, fields)
+            .map_err(failed)?
+            .map(|(t, _)| t);
+        let converged_early = self.stage == FoamStage::Init && reached.is_some_and(|t| t < end);
+        match reached {
+            Some(t) if t >= end - 1e-9 * end.max(1.0) || converged_early => {}
+            other => {
+                return Err(StageError::Failed(format!(
+                    "{}: the solver ended at t = {} without reaching the end time {end} (last complete time {:?})",
+                    ctx.name,
+                    last.map_or("?".into(), |t| t.to_string()),
+                    other
+                )));
+            }
+        }
+        let files: Vec<PathBuf> = reached
+            .and_then(|t| {
+                foamcase::time_dirs(dir)
+                    .ok()?
+                    .into_iter()
+                    .find(|(x, _)| *x == t)
+            })
+            .map(|(_, n)| dir.join(n))
+            .into_iter()
+            .collect();
+        let out = SolveOutput {
+            end_time: reached,
+            resumed: resuming,
+        };
+        Ok(Outputs::of(&out)?.with_files(files))
+    }
+}
+
+impl Solve<'_> {
+    /// Remove what a fresh start must not see: the later stages' results on this case.
+    fn start_afresh(&self, start: f64) -> Result<(), StageError> {
+        let l = &self.env.case()?.layout;
+        match self.stage {
+            FoamStage::Init => {
+                foamcase::remove_times_after(&l.steady, 0.0).map_err(failed)?;
+                remove_dir(&l.steady.join("postProcessing"))?;
+                remove_dir(&l.unsteady)
+            }
+            FoamStage::Morph => remove_dir(&l.unsteady),
+            _ => foamcase::remove_times_after(&l.unsteady, start)
+                .map(|_| ())
+                .map_err(failed),
+        }
+    }
+}
+
+/// The named case templates (and the shared macros), for a stage's fingerprint.
+pub fn templates(names: &[&str]) -> Vec<(String, String)> {
+    crate::cfd::foam::render::TEMPLATES
+        .iter()
+        .filter(|(n, _)| *n == "_macros" || names.contains(n))
+        .map(|(n, t)| (n.to_string(), t.to_string()))
+        .collect()
+}
+
+/// A supervised job for one OpenFOAM command, in the caller's environment plus what the
+/// installation needs; `span`: the simulated (start, end) times of a solver, for progress.
+pub fn foam_job(
+    env: &Env<'_>,
+    ctx: &StageContext,
+    cmd: &FoamCommand,
+    span: Option<(f64, f64)>,
+) -> Job {
+    let mut args: Vec<&str> = cmd.args.iter().map(String::as_str).collect();
+    if cmd.ranks > 1 {
+        args.push("-parallel"); // OpenFOAM's flag for a decomposed case
+    }
+    let mut job = FoamLog::default().attach(Job::new(&cmd.app, &args, &cmd.cwd, &ctx.log_dir));
+    job.env = std::env::vars().collect();
+    if let Some(inst) = env.foam {
+        job.env.extend(inst.env.iter().cloned());
+    }
+    job = job
+        .label(&format!("{}/{}", ctx.name, cmd.app))
+        .mpi(cmd.ranks as usize);
+    if let Some((start, end)) = span {
+        job = job.start_time(start).end_time(end);
+    }
+    job
+}
