@@ -4,13 +4,13 @@
 //! This is the only place that knows both the YAML schema and the physics types, so the
 //! physics modules stay free of YAML and the spec stays free of physics.
 
-use crate::physics::aero::{AeroModel, AeroSettings, LiftSlope, TheodorsenFunction};
+use crate::physics::aero::{AeroModel, LiftSlope, TheodorsenFunction};
 use crate::physics::flutter::{Flight, SolverSettings};
 use crate::physics::structure::{
-    self, BoxSection, ChordwiseMass, Damping, ModalModel, ModeFamily, ModeSet, StructureError,
-    TelescopicStiffness, TelescopicWing, TypicalSection, UniformWing,
+    BoxSection, ChordwiseMass, Damping, ModeFamily, ModeSet, StructureError, TelescopicStiffness,
+    TelescopicWing, TypicalSection, UniformWing,
 };
-use crate::spec::{self, AeroSpec, LiftSlopeSpec, Spec, WingSpec};
+use crate::spec::{self, AeroSpec, LiftSlopeSpec, Spec};
 
 /// Thin-airfoil lift-curve slope 2π, per radian.
 pub const THIN_AIRFOIL_SLOPE: f64 = 2.0 * std::f64::consts::PI;
@@ -131,32 +131,6 @@ pub fn typical_section(t: &spec::TypicalSectionSpec, density: f64) -> TypicalSec
     }
 }
 
-/// The modal model of the spec's wing at span extension `p` (p = 0 for a fixed wing).
-pub fn modal_model(spec: &Spec, p: f64) -> Result<ModalModel, StructureError> {
-    let modes = modes(spec);
-    let damping = damping(spec);
-    match &spec.wing {
-        WingSpec::Uniform(w) => {
-            structure::assemble(&structure::uniform(&uniform(w))?, &modes, &damping)
-        }
-        WingSpec::Telescopic(w) => structure::assemble(
-            &structure::telescopic(&telescopic(w)?, p)?,
-            &modes,
-            &damping,
-        ),
-        WingSpec::TypicalSection(t) => typical_section(t, spec.flight.density).to_modal(&damping),
-    }
-}
-
-/// Semi-span of the spec's wing at extension `p`, m.
-pub fn semi_span(spec: &Spec, p: f64) -> f64 {
-    match &spec.wing {
-        WingSpec::Uniform(w) => w.semi_span,
-        WingSpec::Telescopic(w) => (1.0 + p) * w.semi_span,
-        WingSpec::TypicalSection(_) => 1.0,
-    }
-}
-
 /// The lift-curve slope of a variant.
 pub fn lift_slope(a: &AeroSpec) -> LiftSlope {
     match &a.lift_slope {
@@ -188,15 +162,6 @@ pub fn aero_model(a: &AeroSpec) -> AeroModel {
                 spec::TheodorsenFunction::Jones => TheodorsenFunction::Jones,
             },
         },
-    }
-}
-
-/// The aerodynamic settings of a variant (with an optional time for time tables).
-pub fn aero_settings(a: &AeroSpec) -> AeroSettings {
-    AeroSettings {
-        model: aero_model(a),
-        lift_slope: lift_slope(a),
-        time: None,
     }
 }
 
@@ -234,7 +199,7 @@ mod tests {
             lines,
         );
         let spec = Spec::parse(&text, Path::new("test.yaml")).unwrap();
-        let WingSpec::Telescopic(w) = &spec.wing else {
+        let crate::spec::WingSpec::Telescopic(w) = &spec.wing else {
             panic!("not telescopic")
         };
         telescopic(w).unwrap()
