@@ -1,5 +1,9 @@
 //! The `pipeline` command line: thin over the library; errors get `anyhow` context and
-//! end in one line on stderr with a non-zero exit code.
+//! end in one line on stderr with a non-zero exit code (130 after Ctrl-C, 143 after SIGTERM).
+//!
+//! Conventions: stage decisions and progress go to stderr; stdout carries the command's
+//! result (the flutter summary of a run, the status table, `--json`'s summary), so
+//! `pipeline run … --json | jq` works.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -7,9 +11,10 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
+use pipeline::engine::EngineError;
 use pipeline::pipeline::setup::Setup;
-use pipeline::pipeline::{Options, Pipeline};
-use pipeline::results::SummaryRow;
+use pipeline::pipeline::{Options, Pipeline, PlanError, recorded_backend};
+use pipeline::results::{FlutterTimeRow, SummaryRow};
 use pipeline::spec::{AeroBackend, Spec};
 
 /// Flutter of a span-morphing wing, from strip theory or from OpenFOAM simulations of the morph.
@@ -28,17 +33,26 @@ enum Command {
         file: PathBuf,
         #[command(flatten)]
         work: WorkDirArg,
-        /// Override the spec's aerodynamic backend for the CFD stages.
-        #[arg(long, value_enum)]
-        aero: Option<AeroBackendArg>,
+        #[command(flatten)]
+        aero: AeroArg,
         /// Rerun this stage and everything downstream of it (repeatable).
         #[arg(long, value_name = "STAGE")]
         force: Vec<String>,
+        /// Print errors only (no stage lines, no progress, no summary).
+        #[arg(long, short)]
+        quiet: bool,
+        /// Print the run's summary as JSON on stdout (stage lines stay on stderr).
+        #[arg(long)]
+        json: bool,
     },
     /// Check a pipeline spec without running anything.
     Validate {
         /// The pipeline spec (YAML).
         file: PathBuf,
+        #[command(flatten)]
+        work: WorkDirArg,
+        #[command(flatten)]
+        aero: AeroArg,
     },
     /// Show each stage of a run: done, stale (and why), pending or failed.
     Status {
@@ -46,6 +60,8 @@ enum Command {
         file: PathBuf,
         #[command(flatten)]
         work: WorkDirArg,
+        #[command(flatten)]
+        aero: AeroArg,
     },
     /// Remove a run's work directory.
     Clean {
@@ -63,6 +79,14 @@ struct WorkDirArg {
     work_dir: Option<PathBuf>,
 }
 
+#[derive(Debug, clap::Args)]
+struct AeroArg {
+    /// Override the spec's aerodynamic backend for the CFD stages [default for `status` and
+    /// `validate`: the backend of the last run in the work directory, else the spec's].
+    #[arg(long, value_enum)]
+    aero: Option<AeroBackendArg>,
+}
+
 /// Where the force histories of the CFD stages come from.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum AeroBackendArg {
@@ -72,6 +96,16 @@ enum AeroBackendArg {
     Stub,
     /// Run the real OpenFOAM chain.
     Openfoam,
+}
+
+impl From<AeroBackendArg> for AeroBackend {
+    fn from(a: AeroBackendArg) -> Self {
+        match a {
+            AeroBackendArg::Canned => AeroBackend::Canned,
+            AeroBackendArg::Stub => AeroBackend::Stub,
+            AeroBackendArg::Openfoam => AeroBackend::Openfoam,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -91,9 +125,18 @@ fn main() -> ExitCode {
                 line.push_str(&format!(": {cause}"));
             }
             eprintln!("{line}");
-            ExitCode::FAILURE
+            ExitCode::from(exit_code(&e))
         }
     }
+}
+
+/// 128 + the signal for a run stopped by a signal (130 Ctrl-C, 143 SIGTERM), else 1.
+fn exit_code(e: &anyhow::Error) -> u8 {
+    let signal = e.chain().find_map(|c| match c.downcast_ref::<PlanError>() {
+        Some(PlanError::Engine(EngineError::Cancelled { signal, .. })) => *signal,
+        _ => None,
+    });
+    signal.map_or(1, |s| u8::try_from(128 + s).unwrap_or(1))
 }
 
 fn work_dir(spec: &Spec, arg: &WorkDirArg) -> PathBuf {
@@ -102,27 +145,47 @@ fn work_dir(spec: &Spec, arg: &WorkDirArg) -> PathBuf {
         .unwrap_or_else(|| Path::new("runs").join(&spec.name))
 }
 
-impl From<AeroBackendArg> for AeroBackend {
-    fn from(a: AeroBackendArg) -> Self {
-        match a {
-            AeroBackendArg::Canned => AeroBackend::Canned,
-            AeroBackendArg::Stub => AeroBackend::Stub,
-            AeroBackendArg::Openfoam => AeroBackend::Openfoam,
-        }
+/// The spec, with `--aero` refused for a pipeline without CFD.
+fn load(file: &Path, aero: &AeroArg) -> Result<Spec> {
+    let spec = Spec::load(file)?;
+    if aero.aero.is_some() && spec.cfd.is_none() {
+        anyhow::bail!(
+            "{}: --aero applies to pipelines with a `cfd` section only",
+            file.display()
+        );
     }
+    Ok(spec)
+}
+
+/// The backend: `--aero`, else (for `status` and `validate`) the last run's, else the spec's.
+fn backend(aero: &AeroArg, work: Option<&Path>) -> Option<AeroBackend> {
+    aero.aero
+        .map(Into::into)
+        .or_else(|| work.and_then(recorded_backend))
+}
+
+/// Resolve and check everything the spec and the files it names decide.
+fn setup(spec: &Spec, file: &Path, backend: Option<AeroBackend>) -> Result<Setup> {
+    let setup = Setup::resolve(spec, file, backend)?;
+    setup
+        .check_inputs()
+        .with_context(|| format!("{}: the canned backend's recording", file.display()))?;
+    Ok(setup)
 }
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Validate { file } => {
-            let spec = Spec::load(&file)?;
+        Command::Validate { file, work, aero } => {
+            let spec = load(&file, &aero)?;
+            let dir = work_dir(&spec, &work);
+            let setup = setup(&spec, &file, backend(&aero, Some(&dir)))?;
             println!(
                 "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
                 file.display(),
                 spec.aero.len(),
                 spec.extensions().len(),
                 spec.speeds().len(),
-                spec.cfd.as_ref().map_or(String::new(), |c| format!(
+                setup.cfd.as_ref().map_or(String::new(), |c| format!(
                     ", CFD backend {:?}",
                     c.backend
                 )
@@ -135,46 +198,13 @@ fn dispatch(cli: Cli) -> Result<()> {
             work,
             aero,
             force,
-        } => {
-            let spec = Spec::load(&file)?;
+            quiet,
+            json,
+        } => run(&file, &work, &aero, force, quiet, json),
+        Command::Status { file, work, aero } => {
+            let spec = load(&file, &aero)?;
             let dir = work_dir(&spec, &work);
-            if aero.is_some() && spec.cfd.is_none() {
-                anyhow::bail!(
-                    "{}: --aero applies to pipelines with a `cfd` section only",
-                    file.display()
-                );
-            }
-            let t0 = std::time::Instant::now();
-            let setup = Setup::resolve(&spec, &file, aero.map(Into::into))?;
-            let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
-                .with_context(|| file.display().to_string())?;
-            let opts = Options {
-                force,
-                progress: true,
-                catch_signals: true,
-            };
-            let mut out = std::io::stdout();
-            let report = pipeline
-                .run(&opts, &mut out)
-                .with_context(|| format!("pipeline `{}` failed", spec.name))?;
-            let results = dir.join("results");
-            if spec.cfd.is_none() && report.ran.iter().any(|s| s == "flutter") {
-                print_summary(&results.join("flutter_summary.csv"))?;
-            }
-            println!(
-                "{}: {} stage(s) ran, {} skipped in {:.2} s; results in {}",
-                spec.name,
-                report.ran.len(),
-                report.skipped.len(),
-                t0.elapsed().as_secs_f64(),
-                results.display()
-            );
-            Ok(())
-        }
-        Command::Status { file, work } => {
-            let spec = Spec::load(&file)?;
-            let dir = work_dir(&spec, &work);
-            let setup = Setup::resolve(&spec, &file, None)?;
+            let setup = Setup::resolve(&spec, &file, backend(&aero, Some(&dir)))?;
             let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
                 .with_context(|| file.display().to_string())?;
             print!("{}", pipeline.status()?);
@@ -195,16 +225,120 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
+fn run(
+    file: &Path,
+    work: &WorkDirArg,
+    aero: &AeroArg,
+    force: Vec<String>,
+    quiet: bool,
+    json: bool,
+) -> Result<()> {
+    let spec = load(file, aero)?;
+    let dir = work_dir(&spec, work);
+    let setup = setup(&spec, file, backend(aero, None))?;
+    let cfd = setup.cfd.is_some();
+    let t0 = std::time::Instant::now();
+    let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
+        .with_context(|| file.display().to_string())?;
+    let opts = Options {
+        force,
+        progress: !quiet,
+        catch_signals: true,
+    };
+    let mut out: Box<dyn std::io::Write> = if quiet {
+        Box::new(std::io::sink())
+    } else {
+        Box::new(std::io::stderr())
+    };
+    let report = pipeline
+        .run(&opts, &mut out)
+        .with_context(|| format!("pipeline `{}` failed", spec.name))?;
+    let results = dir.join("results");
+    let seconds = t0.elapsed().as_secs_f64();
+    if json {
+        let summary = std::fs::read_to_string(results.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        let v = serde_json::json!({
+            "pipeline": spec.name, "work_dir": dir, "results": results,
+            "ran": report.ran, "skipped": report.skipped, "seconds": seconds,
+            "summary": summary,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    if quiet {
+        return Ok(());
+    }
+    if cfd {
+        print_cfd_summary(&results.join("flutter_vs_time.csv"))?;
+    } else if report.ran.iter().any(|s| s == "flutter") {
+        print_summary(&results.join("flutter_summary.csv"))?;
+    }
+    println!(
+        "{}: {} stage(s) ran, {} skipped in {seconds:.2} s; results in {}",
+        spec.name,
+        report.ran.len(),
+        report.skipped.len(),
+        results.display()
+    );
+    Ok(())
+}
+
+fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
+    pipeline::results::read_csv(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn opt(v: Option<f64>, prec: usize) -> String {
+    v.map_or("-".to_string(), |x| format!("{x:.prec$}"))
+}
+
+/// The key numbers of a CFD run: per variant, the flutter speed at the start and the end of
+/// the morph and at the end of the settle.
+fn print_cfd_summary(path: &Path) -> Result<()> {
+    use pipeline::physics::morph::Phase;
+    let rows: Vec<FlutterTimeRow> = read_rows(path)?;
+    println!(
+        "{:<18} {:<18} {:>8} {:>9} {:>12} {:>16}",
+        "variant", "", "t s", "span m", "V_F CFD m/s", "V_F 2π slope m/s"
+    );
+    let mut variants: Vec<&str> = Vec::new();
+    for r in &rows {
+        if !variants.contains(&r.variant.as_str()) {
+            variants.push(&r.variant);
+        }
+    }
+    for v in variants {
+        let mine: Vec<&FlutterTimeRow> = rows.iter().filter(|r| r.variant == v).collect();
+        let picks = [
+            ("start of the morph", mine.first().copied()),
+            (
+                "end of the morph",
+                mine.iter().rev().find(|r| r.phase == Phase::Morph).copied(),
+            ),
+            ("settled", mine.last().copied()),
+        ];
+        for (what, r) in picks {
+            if let Some(r) = r {
+                println!(
+                    "{:<18} {:<18} {:>8.3} {:>9.3} {:>12} {:>16}",
+                    v,
+                    what,
+                    r.time_s,
+                    r.span_m,
+                    opt(r.flutter_speed_cfd_m_s, 2),
+                    opt(r.flutter_speed_thin_airfoil_m_s, 2)
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A compact flutter summary from `flutter_summary.csv`: every state when there are few,
 /// else about ten per variant.
 fn print_summary(path: &Path) -> Result<()> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let rows: Vec<SummaryRow> = reader
-        .deserialize()
-        .collect::<Result<_, _>>()
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let opt = |v: Option<f64>, prec: usize| v.map_or("-".to_string(), |x| format!("{x:.prec$}"));
+    let rows: Vec<SummaryRow> = read_rows(path)?;
     println!(
         "{:<18} {:>6} {:>9} {:>11} {:>9} {:>11} {:>9} {:>5}",
         "variant", "p", "span m", "V_F m/s", "f_F Hz", "V_div m/s", "dV_F %", "mode"

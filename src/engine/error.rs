@@ -86,7 +86,11 @@ pub enum EngineError {
         source: Box<StageError>,
     },
     #[error("stage {stage} cancelled; run again to continue")]
-    Cancelled { stage: String },
+    Cancelled {
+        stage: String,
+        /// The signal that cancelled the run, if one did (exit with 128 + it).
+        signal: Option<i32>,
+    },
 }
 
 impl EngineError {

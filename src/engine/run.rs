@@ -158,6 +158,7 @@ impl<'a> Engine<'a> {
             if self.cancel.is_cancelled() {
                 return Err(EngineError::Cancelled {
                     stage: sp.name.clone(),
+                    signal: self.cancel.signal(),
                 });
             }
             run.say(&format!("{}: runs ({})", sp.name, sp.decision))?;
@@ -257,6 +258,7 @@ impl Run<'_> {
                 self.say(&format!("{name}: cancelled"))?;
                 Err(EngineError::Cancelled {
                     stage: name.to_string(),
+                    signal: shared.cancel.signal(),
                 })
             }
             Err(e) => self.failed(name, record, e),

@@ -28,6 +28,14 @@ use crate::spec::AeroBackend;
 
 use setup::Setup;
 
+/// The aerodynamic backend of the last run recorded in `work` (from the forces stage's
+/// outputs), if there is one.
+pub fn recorded_backend(work: &Path) -> Option<AeroBackend> {
+    let manifest = crate::engine::Manifest::load(work).ok()?;
+    let origin = manifest.stages.get("forces")?.outputs.get("origin")?;
+    serde_json::from_value(origin.get("backend")?.clone()).ok()
+}
+
 /// Errors before the engine starts.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {

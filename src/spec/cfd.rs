@@ -35,6 +35,20 @@ pub struct CfdSpec {
     /// Force history → lift-curve slope.
     #[serde(default)]
     pub slopes: SlopesSpec,
+    /// Quantities the CFD and the structural model may give differently on purpose (else a
+    /// difference is an error: the CFD slope would be applied to another wing or air).
+    #[serde(default)]
+    pub differs_on_purpose: Vec<CrossCheck>,
+}
+
+/// A quantity that the `cfd` section and the rest of the spec both give.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CrossCheck {
+    /// `cfd.flow.density` and `flight.density`.
+    Density,
+    /// `cfd.wing.chord` and the structural wing's chord.
+    Chord,
 }
 
 /// Aerodynamic backends of the CFD stages.
@@ -198,6 +212,34 @@ impl CfdSpec {
             );
         }
         self.slopes.check(c);
+    }
+
+    /// The CFD density and chord agree with the flight density and the structural chord,
+    /// unless the spec says they differ on purpose.
+    pub(super) fn check_against(&self, c: &mut Checks, density: f64, chord: Option<f64>) {
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+        let on_purpose = |q: CrossCheck| self.differs_on_purpose.contains(&q);
+        if !on_purpose(CrossCheck::Density) && !same(self.flow.density, density) {
+            c.fail(
+                "cfd.flow.density",
+                format!(
+                    "{} kg/m³ differs from flight.density {density} kg/m³ (the CFD slope would be applied in other air); make them equal, or add `density` to cfd.differs_on_purpose",
+                    self.flow.density
+                ),
+            );
+        }
+        if let Some(chord) = chord
+            && !on_purpose(CrossCheck::Chord)
+            && !same(self.wing.chord, chord)
+        {
+            c.fail(
+                "cfd.wing.chord",
+                format!(
+                    "{} m differs from the structural wing's chord {chord} m (the CFD slope would be applied to another wing); make them equal, or add `chord` to cfd.differs_on_purpose",
+                    self.wing.chord
+                ),
+            );
+        }
     }
 
     fn check_morph(&self, c: &mut Checks) {

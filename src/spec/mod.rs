@@ -139,6 +139,11 @@ impl Spec {
                 "a pipeline with `cfd` needs a `telescopic` wing (its span follows the morph)",
             );
             cfd.check(c);
+            let chord = match &self.wing {
+                WingSpec::Telescopic(w) => Some(w.chord),
+                _ => None,
+            };
+            cfd.check_against(c, self.flight.density, chord);
         }
     }
 }

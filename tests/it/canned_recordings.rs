@@ -144,3 +144,57 @@ fn span_extension_recording_is_physically_sane() {
         }
     }
 }
+
+/// `--aero canned` with a spec whose CFD inputs differ from the recording's fails before any
+/// stage runs, naming each differing field with both values; `validate` says the same.
+#[test]
+fn a_recording_of_another_case_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo().join("pipelines/span_extension.yaml")).unwrap();
+    let edited = text
+        .replace("alpha_deg: 4.0", "alpha_deg: 8.0")
+        .replace("naca: \"0012\"", "naca: \"2412\"");
+    assert_ne!(edited, text);
+    let spec = d.path().join("span_extension.yaml");
+    std::fs::write(&spec, edited).unwrap();
+    let rec = repo().join("openfoam_cases/span_extension");
+    let spec_text = std::fs::read_to_string(&spec).unwrap();
+    std::fs::write(
+        &spec,
+        spec_text.replace(
+            "  backend: openfoam",
+            &format!("  backend: openfoam\n  recording: {}", rec.display()),
+        ),
+    )
+    .unwrap();
+    let work = d.path().join("work");
+    for args in [
+        vec![
+            "run",
+            "--aero",
+            "canned",
+            "--work-dir",
+            work.to_str().unwrap(),
+        ],
+        vec!["validate", "--aero", "canned"],
+    ] {
+        let o = Command::new(BIN)
+            .args(&args[..1])
+            .arg(&spec)
+            .args(&args[1..])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded: {err}");
+        for line in [
+            "cfd.wing.alpha_deg: spec 8.0, recording 4.0",
+            "cfd.wing.naca: spec \"2412\", recording \"0012\"",
+        ] {
+            assert!(err.contains(line), "{args:?}: no `{line}` in: {err}");
+        }
+    }
+    assert!(
+        !work.exists(),
+        "no stage ran, so no work directory was made"
+    );
+}

@@ -108,10 +108,10 @@ fn status(spec: &Path, work: &Path) -> Vec<(String, String)> {
         .collect()
 }
 
-/// The stdout line of `stage`, e.g. `flutter: runs (forced)`.
-fn stage_lines<'a>(stdout: &'a str, stage: &str) -> Vec<&'a str> {
+/// The line of `stage` in a run's stderr, e.g. `flutter: runs (forced)`.
+fn stage_lines<'a>(stderr: &'a str, stage: &str) -> Vec<&'a str> {
     let prefix = format!("{stage}: ");
-    stdout.lines().filter(|l| l.starts_with(&prefix)).collect()
+    stderr.lines().filter(|l| l.starts_with(&prefix)).collect()
 }
 
 const CFD_STAGES: [&str; 9] = [
@@ -393,7 +393,7 @@ fn full_smoke_run_then_noop_rerun_under_a_second() {
         return;
     }
     let r = reference();
-    let out = text(&r.first.stdout);
+    let out = text(&r.first.stderr);
     for s in CFD_STAGES {
         assert_eq!(
             stage_lines(&out, s).first().copied(),
@@ -421,7 +421,7 @@ fn full_smoke_run_then_noop_rerun_under_a_second() {
     let again = run(&smoke_spec(), &r.work, &[]);
     let wall = t0.elapsed().as_secs_f64();
     assert_ok(&again, "the no-op rerun");
-    let out = text(&again.stdout);
+    let out = text(&again.stderr);
     for s in CFD_STAGES {
         assert_eq!(
             stage_lines(&out, s),
@@ -614,7 +614,7 @@ fn sigkill_mid_morph_then_resume_matches_uninterrupted_run() {
 
     let again = run(&smoke_spec(), &work, &[]);
     assert_ok(&again, "the run after SIGKILL");
-    let out = text(&again.stdout);
+    let out = text(&again.stderr);
     assert!(
         stage_lines(&out, "morph")
             .first()
@@ -674,7 +674,9 @@ fn stopped_morph(tag: &str, signal: libc::c_int) -> (tempfile::TempDir, PathBuf)
         stderr.contains("stage morph cancelled"),
         "no cancel message:\n{stdout}\n{stderr}"
     );
-    assert!(stdout.contains("morph: cancelled"), "{stdout}");
+    assert!(stderr.contains("morph: cancelled"), "{stderr}");
+    // 128 + the signal: 130 after Ctrl-C (SIGINT), 143 after SIGTERM.
+    assert_eq!(st.code(), Some(128 + signal), "{stderr}");
     // The pipeline has exited; its solvers must be gone already (1 s grace for /proc).
     let survivors = wait_no_solvers(&work, Duration::from_secs(1));
     assert!(
@@ -864,7 +866,7 @@ fn diverging_morph_is_reported_with_its_log_tail_and_resumes_after_the_fix() {
         );
     }
     assert!(stderr.contains("Courant"), "{stderr}");
-    let out = text(&o.stdout);
+    let out = text(&o.stderr);
     for s in ["settle", "forces", "slopes", "flutter", "report"] {
         assert!(stage_lines(&out, s).is_empty(), "{s} ran: {out}");
     }
@@ -888,7 +890,7 @@ fn diverging_morph_is_reported_with_its_log_tail_and_resumes_after_the_fix() {
     // Back to the sane spec: the run continues from the failed morph and completes.
     let fixed = run(&smoke_spec(), &work, &[]);
     assert_ok(&fixed, "the run after fixing the spec");
-    let out = text(&fixed.stdout);
+    let out = text(&fixed.stderr);
     for s in ["geometry", "mesh", "init"] {
         assert_eq!(
             stage_lines(&out, s),
@@ -935,7 +937,7 @@ fn stub_backend_runs_without_openfoam_and_recovers_lifting_line() {
     let work = d.path().join("work");
     let o = run(&smoke_spec(), &work, &["--aero", "stub"]);
     assert_ok(&o, "--aero stub");
-    let out = text(&o.stdout);
+    let out = text(&o.stderr);
     for s in ["geometry", "mesh", "init", "morph", "settle"] {
         assert!(stage_lines(&out, s).is_empty(), "{s} in a stub run: {out}");
     }
@@ -961,6 +963,13 @@ fn stub_backend_runs_without_openfoam_and_recovers_lifting_line() {
     }
 }
 
+/// The resolved CFD inputs of the smoke spec, as the shipped smoke recording records them.
+fn shipped_inputs() -> serde_json::Value {
+    let p = repo().join("openfoam_cases/span_extension_smoke/provenance.json");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+    v["inputs"].clone()
+}
+
 #[test]
 fn canned_backend_replays_a_real_run_exactly() {
     if !have_openfoam() {
@@ -982,6 +991,7 @@ fn canned_backend_replays_a_real_run_exactly() {
         "command": "pipeline run pipelines/span_extension_smoke.yaml (tests/e2e_smoke.rs reference)",
         "date": m["stages"]["settle"]["ended"],
         "notes": "temporary recording made by the end-to-end test",
+        "inputs": shipped_inputs(),
     });
     std::fs::write(rec.join("provenance.json"), provenance.to_string()).unwrap();
     let spec = spec_copy(
@@ -1060,7 +1070,7 @@ fn changing_a_flutter_setting_reruns_only_flutter_and_report() {
     );
     let o = run(&spec, &work, &[]);
     assert_ok(&o, "the run with a changed speed count");
-    let out = text(&o.stdout);
+    let out = text(&o.stderr);
     for s in [
         "geometry", "mesh", "init", "morph", "settle", "forces", "slopes",
     ] {

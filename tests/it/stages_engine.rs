@@ -556,7 +556,7 @@ fn cancelling_the_engine_stops_the_solver_and_records_the_interruption() {
     });
     let err = e.run(&[], &mut std::io::sink()).unwrap_err();
     assert!(
-        matches!(err, EngineError::Cancelled { ref stage } if stage == "morph"),
+        matches!(err, EngineError::Cancelled { ref stage, .. } if stage == "morph"),
         "{err:?}"
     );
     let m = Manifest::load(&work).unwrap();

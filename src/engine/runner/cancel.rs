@@ -3,12 +3,14 @@
 //! escalates: the supervisors skip the rest of the graceful wait and terminate their solvers.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicI32, AtomicUsize, Ordering};
 use tokio::sync::Notify;
 
 #[derive(Debug, Default)]
 struct Inner {
     count: AtomicUsize,
+    /// The signal that cancelled first (0: none, or cancelled without a signal).
+    signal: AtomicI32,
     notify: Notify,
 }
 
@@ -25,6 +27,20 @@ impl CancelToken {
     pub fn cancel(&self) {
         self.0.count.fetch_add(1, Ordering::SeqCst);
         self.0.notify.notify_waiters();
+    }
+
+    /// Cancel because the process received `signal` (recorded if it is the first cause).
+    pub fn cancel_by_signal(&self, signal: i32) {
+        let _ = self
+            .0
+            .signal
+            .compare_exchange(0, signal, Ordering::SeqCst, Ordering::SeqCst);
+        self.cancel();
+    }
+
+    /// The signal that cancelled the token first, if a signal did.
+    pub fn signal(&self) -> Option<i32> {
+        Some(self.0.signal.load(Ordering::SeqCst)).filter(|&s| s != 0)
     }
 
     pub fn is_cancelled(&self) -> bool {
@@ -71,10 +87,10 @@ pub fn cancel_on_signals(token: CancelToken) -> std::io::Result<tokio::task::Joi
     let mut usr1 = signal(SignalKind::user_defined1())?;
     Ok(tokio::spawn(async move {
         loop {
-            let name = tokio::select! {
-                _ = int.recv() => "interrupted",
-                _ = term.recv() => "SIGTERM",
-                _ = usr1.recv() => "SIGUSR1",
+            let (name, number) = tokio::select! {
+                _ = int.recv() => ("interrupted", libc::SIGINT),
+                _ = term.recv() => ("SIGTERM", libc::SIGTERM),
+                _ = usr1.recv() => ("SIGUSR1", libc::SIGUSR1),
             };
             if !token.is_cancelled() {
                 eprintln!(
@@ -84,7 +100,7 @@ pub fn cancel_on_signals(token: CancelToken) -> std::io::Result<tokio::task::Joi
             } else if !token.is_escalated() {
                 eprintln!("pipeline: {name} again; terminating the solvers");
             }
-            token.cancel();
+            token.cancel_by_signal(number);
         }
     }))
 }
@@ -105,5 +121,10 @@ mod tests {
         t.cancel();
         waiter.await.unwrap();
         assert!(t.is_escalated());
+        assert_eq!(t.signal(), None);
+        let s = CancelToken::new();
+        s.cancel_by_signal(libc::SIGTERM);
+        s.cancel_by_signal(libc::SIGINT);
+        assert_eq!(s.signal(), Some(libc::SIGTERM), "the first signal is kept");
     }
 }

@@ -4,6 +4,7 @@
 
 pub mod cfd;
 pub mod physics;
+pub mod recording;
 
 use std::path::{Path, PathBuf};
 
@@ -45,6 +46,17 @@ pub struct Setup {
 }
 
 impl Setup {
+    /// The checks that read files: a canned replay's recording must have been made from the
+    /// spec's CFD inputs.
+    pub fn check_inputs(&self) -> Result<(), recording::RecordingError> {
+        match &self.cfd {
+            Some(c) if c.backend == AeroBackend::Canned => {
+                recording::check(&c.recording.dir, &c.inputs)
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Resolve a validated spec read from `spec_file`; `backend` overrides the spec's
     /// `cfd.backend`.
     pub fn resolve(

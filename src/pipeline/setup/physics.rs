@@ -64,7 +64,9 @@ pub struct FlutterSetup {
     pub extensions: Vec<f64>,
     /// The p-k solver settings.
     pub solver: SolverSettings,
-    /// Threads for independent states (0 = all cores).
+    /// Threads for independent states (0 = all cores). Not serialised: it does not change
+    /// a result, so it is not a fingerprint input.
+    #[serde(skip_serializing)]
     pub threads: usize,
 }
 

@@ -1,0 +1,166 @@
+//! A canned recording matched against the spec: its `provenance.json` carries the resolved CFD
+//! inputs it was made from (`inputs`, shaped like [`CfdInputs`]), and a replay is refused when
+//! any of them differs from the spec's, with every difference listed. Post-processing settings
+//! (slope window, evaluation times) are not inputs of the recording and may differ.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+use super::cfd::CfdInputs;
+use crate::engine::fingerprint::flatten;
+
+/// The largest `provenance.json` read, bytes.
+const MAX_PROVENANCE_BYTES: u64 = 1 << 20;
+
+/// Why a recording cannot be replayed for a spec.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordingError {
+    /// The provenance file cannot be read.
+    #[error("{path}: {message}")]
+    Unreadable { path: PathBuf, message: String },
+    /// The provenance does not say which inputs the recording was made from.
+    #[error(
+        "{path}: no `inputs` (the resolved CFD inputs the recording was made from), so it cannot be matched against the spec; add them or record the run again"
+    )]
+    NoInputs { path: PathBuf },
+    /// The recorded inputs do not have the expected shape.
+    #[error("{path}: `inputs` is not a set of CFD inputs: {message}")]
+    BadInputs { path: PathBuf, message: String },
+    /// The recording was made from other inputs than the spec's.
+    #[error(
+        "the recording {dir} was made from other CFD inputs than the spec's, so replaying it would give another case's forces:\n{}",
+        .differences.join("\n")
+    )]
+    Mismatch {
+        dir: PathBuf,
+        /// One line per differing field: `cfd.wing.alpha_deg: spec 8.0, recording 4.0`.
+        differences: Vec<String>,
+    },
+}
+
+/// Check that the recording in `dir` was made from `inputs`.
+pub fn check(dir: &Path, inputs: &CfdInputs) -> Result<(), RecordingError> {
+    let path = dir.join("provenance.json");
+    let recorded = read_inputs(&path)?;
+    let differences = differences(inputs, &recorded);
+    if differences.is_empty() {
+        Ok(())
+    } else {
+        Err(RecordingError::Mismatch {
+            dir: dir.to_path_buf(),
+            differences,
+        })
+    }
+}
+
+/// The `inputs` of a provenance file (a regular file, not a link, at most 1 MiB).
+fn read_inputs(path: &Path) -> Result<CfdInputs, RecordingError> {
+    let unreadable = |message: String| RecordingError::Unreadable {
+        path: path.to_path_buf(),
+        message,
+    };
+    let meta = std::fs::symlink_metadata(path).map_err(|e| unreadable(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(unreadable("expected a regular file".into()));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_PROVENANCE_BYTES + 1).read_to_string(&mut text))
+        .map_err(|e| unreadable(e.to_string()))?;
+    if text.len() as u64 > MAX_PROVENANCE_BYTES {
+        return Err(unreadable(format!(
+            "larger than {MAX_PROVENANCE_BYTES} bytes"
+        )));
+    }
+    let v: Value = serde_json::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
+    let inputs = v.get("inputs").ok_or_else(|| RecordingError::NoInputs {
+        path: path.to_path_buf(),
+    })?;
+    serde_path_to_error::deserialize(inputs).map_err(|e| RecordingError::BadInputs {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// Each field that differs, as `cfd.<field>: spec A, recording B`.
+fn differences(spec: &CfdInputs, recorded: &CfdInputs) -> Vec<String> {
+    let a = flatten(&serde_json::to_value(spec).unwrap_or(Value::Null));
+    let b = flatten(&serde_json::to_value(recorded).unwrap_or(Value::Null));
+    let mut out = Vec::new();
+    for (k, va) in &a {
+        let vb = b.get(k).unwrap_or(&Value::Null);
+        if !same(va, vb) {
+            out.push(format!(
+                "cfd.{k}: spec {}, recording {}",
+                show(va),
+                show(vb)
+            ));
+        }
+    }
+    out
+}
+
+/// Equal values; numbers to 1e-12 relative (decimal round trips).
+fn same(a: &Value, b: &Value) -> bool {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => (x - y).abs() <= 1e-12 * x.abs().max(y.abs()),
+        _ => a == b,
+    }
+}
+
+/// A value as written in a spec (`8.0`, `"2412"`).
+fn show(v: &Value) -> String {
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            if x.fract() == 0.0 && x.abs() < 1e15 {
+                format!("{x:.1}")
+            } else {
+                x.to_string()
+            }
+        }
+        other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::Spec;
+
+    fn inputs(name: &str) -> CfdInputs {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("pipelines")
+            .join(format!("{name}.yaml"));
+        let spec = Spec::load(&path).unwrap();
+        CfdInputs::resolve(spec.cfd.as_ref().unwrap())
+    }
+
+    #[test]
+    fn shipped_recordings_match_their_specs() {
+        for name in ["span_extension", "span_extension_smoke"] {
+            let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("openfoam_cases")
+                .join(name);
+            check(&dir, &inputs(name)).unwrap();
+        }
+    }
+
+    #[test]
+    fn every_difference_is_listed_with_both_values() {
+        let spec = inputs("span_extension");
+        let mut other = spec.clone();
+        other.wing.alpha_deg = 8.0;
+        other.wing.naca = "2412".into();
+        let d = differences(&other, &spec);
+        assert_eq!(
+            d,
+            [
+                "cfd.wing.alpha_deg: spec 8.0, recording 4.0",
+                "cfd.wing.naca: spec \"2412\", recording \"0012\""
+            ]
+        );
+    }
+}
