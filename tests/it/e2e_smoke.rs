@@ -724,20 +724,43 @@ fn assert_stop_time_written(work: &Path) {
 }
 
 /// Resume after Ctrl-C. The stop writes an off-grid time (e.g. 0.009 with write_interval
-/// 0.01); pimpleFoam v1912 restarted from it with `writeControl adjustableRunTime` counts
-/// the write interval from the start time, so it writes 0.019 and not the end time 0.02, and
-/// the stage fails with "the solver ended at t = 0.02 without reaching the end time 0.02
-/// (last complete time Some(0.019))".
+/// 0.01); the resumed solver starts from exactly that time (at most one time step is
+/// recomputed) and still writes the end time 0.02, because the write control counts absolute
+/// time steps (with `adjustableRunTime`, v1912 would count from the restart time, write 0.019
+/// and never the end time).
 #[test]
 fn ctrl_c_mid_morph_then_the_run_resumes_and_completes() {
     if !have_openfoam() {
         return;
     }
     let (_d, work) = interrupted_morph("sigint_resume");
+    // The time the solver wrote at the stop (the morph ends at 0.02 s).
+    let stop = std::fs::read_dir(work.join("case/unsteady"))
+        .unwrap()
+        .flatten()
+        .filter_map(|e| e.file_name().to_str()?.parse::<f64>().ok())
+        .filter(|t| *t > 0.0 && *t < 0.02 - 1e-9)
+        .fold(0.0, f64::max);
+    let before = numbered_logs(&work.join("log/morph"), "pimpleFoam");
     let again = run(&smoke_spec(), &work, &[]);
     assert_ok(&again, "the run after Ctrl-C");
     let m = manifest(&work);
     assert_eq!(m["stages"]["morph"]["outputs"]["resumed"], true);
+    // The resumed solver's first step is the one after the stop: at most the step in
+    // progress at the stop is recomputed (time step 0.001 s).
+    let resumed_log = numbered_logs(&work.join("log/morph"), "pimpleFoam")
+        .into_iter()
+        .find(|l| !before.contains(l))
+        .expect("no log of the resumed morph");
+    let first_step = std::fs::read_to_string(&resumed_log)
+        .unwrap()
+        .lines()
+        .find_map(|l| l.strip_prefix("Time = ")?.trim().parse::<f64>().ok())
+        .expect("the resumed morph logged no time step");
+    assert!(
+        stop > 0.0 && (first_step - (stop + 0.001)).abs() < 1e-9,
+        "stopped at {stop} s, resumed with the step to {first_step} s"
+    );
     for s in CFD_STAGES {
         assert_eq!(m["stages"][s]["status"]["state"], "done", "stage {s}");
     }

@@ -172,12 +172,8 @@ impl Stage for Solve<'_> {
         };
         let resuming = ctx.resumable;
         if resuming {
-            let grid = match self.stage {
-                FoamStage::Init => end,
-                _ => cfd.inputs.solver.write_interval,
-            };
             let (from, dropped) =
-                foamcase::rewind_to_write_grid(dir, fields, start, grid).map_err(failed)?;
+                foamcase::rewind_to_latest_complete(dir, fields, start).map_err(failed)?;
             for d in dropped {
                 eprintln!(
                     "{}: discarded {} (restarting from t = {from})",

@@ -44,7 +44,7 @@ pub use domain::{Domain, domain};
 pub use error::CaseError;
 pub use layout::{Layout, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS, processor_dirs};
 pub use params::{CaseParams, MeshParams};
-pub use resume::{latest_complete_time, remove_times_after, rewind_to_write_grid};
+pub use resume::{latest_complete_time, remove_times_after, rewind_to_latest_complete};
 pub use steps::FileStep;
 
 /// The stages that touch OpenFOAM.

@@ -45,25 +45,21 @@ pub fn remove_times_after(case_dir: &Path, t: f64) -> Result<Vec<PathBuf>, CaseE
     Ok(removed)
 }
 
-/// Before resuming a stage that started at `start` and writes every `grid` (s, or iterations):
-/// keep the latest complete time directory on the write grid start + k·grid and remove
-/// everything after it (time directories and the function-object segments that started later).
-/// A kill can leave a half-written directory, and a graceful stop writes an off-grid time from
-/// which OpenFOAM would count its write interval anew and never write the end time. Returns
-/// the time the solver will restart from and what was removed.
-pub fn rewind_to_write_grid(
+/// Before resuming a stage that started at `start`: keep the latest complete time directory
+/// after the start (on the write grid or not: a graceful stop writes the time it stopped at,
+/// and the unsteady cases count their writes in absolute time steps, so a run restarted from
+/// that time still writes every grid time and the end time) and remove everything after it
+/// (time directories and the function-object segments that started later). A kill can leave a
+/// half-written directory; it is skipped. Returns the time the solver will restart from and
+/// what was removed.
+pub fn rewind_to_latest_complete(
     case_dir: &Path,
     fields: &[&str],
     start: f64,
-    grid: f64,
 ) -> Result<(f64, Vec<PathBuf>), CaseError> {
-    let on_grid = |t: f64| {
-        let k = ((t - start) / grid).round();
-        k >= 0.0 && (start + k * grid - t).abs() <= 1e-9 * grid.max(t.abs())
-    };
     let mut keep = start;
     for (t, name) in case_times(case_dir)?.into_iter().rev() {
-        if t <= start || !on_grid(t) {
+        if t <= start {
             continue;
         }
         if time_complete(&case_dir.join(&name), fields) {
@@ -124,47 +120,36 @@ mod tests {
     }
 
     #[test]
-    fn rewind_keeps_the_last_complete_on_grid_time_and_drops_later_runs() {
+    fn rewind_keeps_the_latest_complete_time_and_drops_what_follows() {
         let d = tempfile::tempdir().unwrap();
         let good = "FoamFile\n{\n}\ninternalField uniform 0;\nboundaryField\n{\n}\n";
-        // A morph from 0 written every 0.01, stopped off-grid at 0.025 by a graceful stop,
-        // then a first resume from 0.02 that wrote 0.03 and was killed while writing 0.04.
+        let cut = &good[..good.len() - 3];
+        // A morph from 0 written every 0.01, stopped gracefully at 0.025 (off the grid), then
+        // resumed from there: it wrote 0.03 and was killed while writing 0.04.
         for t in ["0", "0.01", "0.02", "0.025", "0.03", "0.04"] {
             std::fs::create_dir_all(d.path().join(t)).unwrap();
             std::fs::write(d.path().join(t).join("U"), good).unwrap();
         }
-        std::fs::write(d.path().join("0.04/U"), &good[..good.len() - 3]).unwrap();
-        for seg in ["0", "0.02"] {
+        std::fs::write(d.path().join("0.04/U"), cut).unwrap();
+        for seg in ["0", "0.025"] {
             std::fs::create_dir_all(d.path().join("postProcessing/forces").join(seg)).unwrap();
         }
-        let (from, removed) = rewind_to_write_grid(d.path(), &["U"], 0.0, 0.01).unwrap();
+        let (from, removed) = rewind_to_latest_complete(d.path(), &["U"], 0.0).unwrap();
         assert_eq!(from, 0.03);
         assert_eq!(removed, vec![d.path().join("0.04")]);
-        // Resuming from 0.02 instead (0.03 lost too): the run that started at 0.02 goes with it,
-        // its own segment included; the first run's segment stays.
+        // Without 0.03: the graceful stop's own time is the restart time; the segment of the
+        // run that started there goes (the restart writes it again).
         std::fs::remove_dir_all(d.path().join("0.03")).unwrap();
-        let (from, removed) = rewind_to_write_grid(d.path(), &["U"], 0.0, 0.01).unwrap();
-        assert_eq!(from, 0.02);
-        assert_eq!(
-            removed,
-            vec![
-                d.path().join("0.025"),
-                d.path().join("postProcessing/forces/0.02")
-            ]
-        );
-        assert!(d.path().join("postProcessing/forces/0").is_dir());
-        // Nothing complete after the start (killed during the first write): back to the
-        // start, and the first run's segment goes too (the rerun from 0 writes its own).
-        std::fs::write(d.path().join("0.01/U"), &good[..good.len() - 3]).unwrap();
-        std::fs::remove_dir_all(d.path().join("0.02")).unwrap();
-        let (from, removed) = rewind_to_write_grid(d.path(), &["U"], 0.0, 0.01).unwrap();
+        let (from, removed) = rewind_to_latest_complete(d.path(), &["U"], 0.0).unwrap();
+        assert_eq!(from, 0.025);
+        assert!(!removed.contains(&d.path().join("0.025")), "{removed:?}");
+        // Nothing complete after the start: back to the start.
+        for t in ["0.01", "0.02", "0.025"] {
+            std::fs::write(d.path().join(t).join("U"), cut).unwrap();
+        }
+        let (from, removed) = rewind_to_latest_complete(d.path(), &["U"], 0.0).unwrap();
         assert_eq!(from, 0.0);
-        assert_eq!(
-            removed,
-            vec![
-                d.path().join("0.01"),
-                d.path().join("postProcessing/forces/0")
-            ]
-        );
+        assert!(removed.contains(&d.path().join("0.025")), "{removed:?}");
+        assert!(!d.path().join("0.01").exists());
     }
 }

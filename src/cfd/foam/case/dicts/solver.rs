@@ -89,7 +89,11 @@ impl Case {
     }
 
     /// The time control of controlDict: the steady case counts iterations (one per "time
-    /// step", written once at the end), the unsteady one runs to `end` in fixed steps.
+    /// step", written once at the end), the unsteady one runs to `end` in fixed steps and
+    /// writes every `write_interval / delta_t` steps. Counting writes in time steps (OpenFOAM
+    /// keeps the absolute step index across restarts, in `<time>/uniform/time`) keeps the write
+    /// grid when a run restarts from a graceful stop off the grid; `adjustableRunTime` would
+    /// count from the restart time and never write the end time.
     fn timing(&self, steady: bool, end: f64) -> Result<Timing, CaseError> {
         let p = &self.params;
         Ok(if steady {
@@ -103,8 +107,8 @@ impl Case {
             Timing {
                 end_time: f::number(end, "cfd.end_time")?,
                 delta_t: f::number(p.delta_t, "cfd.solver.time_step")?,
-                write_control: f::word("adjustableRunTime", "writeControl")?,
-                write_interval: f::number(p.write_interval, "cfd.solver.write_interval")?,
+                write_control: f::word("timeStep", "writeControl")?,
+                write_interval: f::count(steps_per_write(p.write_interval, p.delta_t)),
             }
         })
     }
@@ -178,4 +182,10 @@ impl Case {
         };
         Ok(render("dynamicMeshDict", &ctx)?)
     }
+}
+
+/// Time steps between writes: `write_interval / delta_t`, rounded (the spec checks that the
+/// time step divides the write interval).
+fn steps_per_write(write_interval: f64, delta_t: f64) -> u64 {
+    (write_interval / delta_t).round().max(1.0) as u64
 }
