@@ -1163,3 +1163,54 @@ fn a_moved_work_dir_still_runs() {
     let o = run(&smoke_spec(), &moved, &["--force", "slopes"]);
     assert_ok(&o, "--force slopes in a moved work directory");
 }
+
+// ---- reproducible by hand ---------------------------------------------------------------------
+
+/// Each stage keeps the dictionaries it ran with (the settle's mesh dictionary beside the
+/// morph's), the logs are where OpenFOAM users look (`log.<app>`), and `bash commands.sh` in a
+/// fresh copy of the case (its `dicts/` and the script, nothing else) redoes the chain: the
+/// forces equal the pipeline's run to solver tolerance.
+#[test]
+fn commands_sh_redoes_the_chain_by_hand() {
+    if !have_openfoam() {
+        return;
+    }
+    let r = reference();
+    let case = r.work.join("case");
+    let dynamic = |stage: &str| {
+        std::fs::read_to_string(
+            case.join(format!("dicts/{stage}/unsteady/constant/dynamicMeshDict")),
+        )
+        .unwrap()
+    };
+    assert_ne!(
+        dynamic("morph"),
+        dynamic("settle"),
+        "the settle kept its own"
+    );
+    assert!(
+        case.join("steady/log.blockMesh").exists() && case.join("unsteady/log.pimpleFoam").exists(),
+        "no log.<app> links in the cases"
+    );
+    let d = scratch("by_hand");
+    let copy = d.path().join("case");
+    copy_dir(&case.join("dicts"), &copy.join("dicts"));
+    std::fs::copy(case.join("commands.sh"), copy.join("commands.sh")).unwrap();
+    let o = Command::new("bash")
+        .arg(copy.join("commands.sh"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", describe(&o));
+    let q = pipeline::cfd::forces::ForceQuery::default();
+    let ours = pipeline::cfd::forces::read_case(&case.join("unsteady"), &q).unwrap();
+    let theirs = pipeline::cfd::forces::read_case(&copy.join("unsteady"), &q).unwrap();
+    assert_eq!(ours.time, theirs.time);
+    let (a, b) = (ours.column("Fz").unwrap(), theirs.column("Fz").unwrap());
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs() / x.abs().max(1e-12))
+        .fold(0.0, f64::max);
+    eprintln!("commands.sh vs pipeline: lift differs by at most {worst:.2e} relative");
+    assert!(worst < 1e-6, "lift differs by {worst:.2e} relative");
+}

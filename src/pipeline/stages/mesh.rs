@@ -9,7 +9,7 @@ use crate::cfd::foam::case as foamcase;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::pipeline::setup::cfd::{MeshInputs, WingInputs};
 
-use super::solve::foam_job;
+use super::solve::run_foam;
 use super::{Env, failed, inputs_under, remove_dir};
 
 /// The `mesh` stage.
@@ -72,12 +72,15 @@ impl Stage for Mesh<'_> {
         let case = self.env.case()?;
         remove_dir(&case.layout.root)?;
         case.prepare(FoamStage::Mesh).map_err(failed)?;
+        let foam_env = self.env.foam.map(|i| i.env.clone()).unwrap_or_default();
+        let as_root = crate::engine::runner::running_as_root();
+        case.write_script(&foam_env, as_root).map_err(failed)?;
         let mut out = MeshOutput {
             cells: None,
             check_mesh: None,
         };
         for cmd in case.commands(FoamStage::Mesh) {
-            let finished = ctx.run_job(&foam_job(&self.env, ctx, &cmd, None))?;
+            let finished = run_foam(&self.env, ctx, &cmd, None)?;
             if cmd.app == "checkMesh" {
                 let log =
                     std::fs::read_to_string(&finished.log).map_err(|source| StageError::Io {

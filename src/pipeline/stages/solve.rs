@@ -195,7 +195,7 @@ impl Stage for Solve<'_> {
             let is_solver = cmd.app == case.names.steady_solver.app
                 || cmd.app == case.names.unsteady_solver.app;
             let span = is_solver.then_some((start, end));
-            let f = ctx.run_job(&foam_job(&self.env, ctx, &cmd, span))?;
+            let f = run_foam(&self.env, ctx, &cmd, span)?;
             if is_solver {
                 last = f.last_time;
             }
@@ -258,6 +258,47 @@ pub fn templates(names: &[&str]) -> Vec<(String, String)> {
         .filter(|(n, _)| *n == "_macros" || names.contains(n))
         .map(|(n, t)| (n.to_string(), t.to_string()))
         .collect()
+}
+
+/// Run one OpenFOAM command under supervision; its log is also reachable where OpenFOAM
+/// users look for it, as `log.<app>` in the case directory (a link).
+pub fn run_foam(
+    env: &Env<'_>,
+    ctx: &StageContext,
+    cmd: &FoamCommand,
+    span: Option<(f64, f64)>,
+) -> Result<crate::engine::runner::Finished, StageError> {
+    let finished = ctx.run_job(&foam_job(env, ctx, cmd, span))?;
+    link_log(&cmd.cwd, &cmd.app, &finished.log);
+    Ok(finished)
+}
+
+/// `<cwd>/log.<app>` → the supervised log (relative, so a moved work directory keeps it);
+/// best effort: a link that cannot be made loses nothing.
+fn link_log(cwd: &std::path::Path, app: &str, log: &std::path::Path) {
+    let link = cwd.join(format!("log.{app}"));
+    let target = relative_to(cwd, log).unwrap_or_else(|| log.to_path_buf());
+    let _ = std::fs::remove_file(&link);
+    let _ = std::os::unix::fs::symlink(target, &link);
+}
+
+/// `path` relative to the directory `from` (both absolute or both relative to the same
+/// directory), through their common prefix.
+fn relative_to(from: &std::path::Path, path: &std::path::Path) -> Option<PathBuf> {
+    let a: Vec<_> = from.components().collect();
+    let b: Vec<_> = path.components().collect();
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    if common == 0 {
+        return None;
+    }
+    let mut out = PathBuf::new();
+    for _ in common..a.len() {
+        out.push("..");
+    }
+    for c in &b[common..] {
+        out.push(c);
+    }
+    Some(out)
 }
 
 /// A supervised job for one OpenFOAM command, in the caller's environment plus what the

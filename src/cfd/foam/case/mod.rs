@@ -17,7 +17,8 @@
 //! - [`commands`]: the commands of each stage, serial or on MPI ranks ([`FoamCommand`]);
 //! - [`resume`]: the time a restart starts from, and removing what lies beyond it;
 //! - [`complete`]: whether a field file was completely written;
-//! - [`check_mesh`]: the checkMesh verdict from its log.
+//! - [`check_mesh`]: the checkMesh verdict from its log;
+//! - [`script`]: the archived dictionaries of each stage and `commands.sh`, the chain by hand.
 
 pub mod check_mesh;
 pub mod commands;
@@ -28,6 +29,7 @@ mod error;
 pub mod layout;
 pub mod params;
 pub mod resume;
+pub mod script;
 pub mod steps;
 
 use std::path::Path;

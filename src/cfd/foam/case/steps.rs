@@ -62,6 +62,7 @@ impl Case {
             FileStep::WriteFiles(stage) => {
                 for (path, text) in self.files(*stage)? {
                     crate::atomic::write_str(&path, &text).map_err(io(&path))?;
+                    self.archive(*stage, &path, text.as_bytes())?;
                 }
                 Ok(())
             }
@@ -70,9 +71,18 @@ impl Case {
             FileStep::WritePointMotionU => {
                 let text = self.point_motion(&l.unsteady.join("constant/polyMesh"))?;
                 let dst = l.unsteady.join("0/pointMotionU");
-                crate::atomic::write_str(&dst, &text).map_err(io(&dst))
+                crate::atomic::write_str(&dst, &text).map_err(io(&dst))?;
+                self.archive(Stage::Morph, &dst, text.as_bytes())
             }
             FileStep::RemoveMorphEndMeshPhi => self.remove_morph_end_mesh_phi(),
+        }
+    }
+
+    /// Keep a copy of a file a stage rendered in the stage's archive (`dicts/<stage>/`).
+    fn archive(&self, stage: Stage, path: &std::path::Path, bytes: &[u8]) -> Result<(), CaseError> {
+        match self.archived(stage, path) {
+            Some(copy) => crate::atomic::write(&copy, bytes).map_err(io(&copy)),
+            None => Ok(()),
         }
     }
 
