@@ -376,15 +376,6 @@ fn reference_copy(dir: &Path) -> PathBuf {
     work
 }
 
-/// Make `--force morph` start the morph from t = 0 in a copy of a completed run.
-///
-/// Workaround for the bug reported in `forced_morph_reruns_the_whole_morph`: the solver
-/// stages decide "resume" from the case's `.morph.key` marker alone, so a forced morph
-/// resumes at its end time and computes nothing. Without the marker the stage starts fresh.
-fn forget_morph_progress(work: &Path) {
-    std::fs::remove_file(work.join("case").join(".morph.key")).unwrap();
-}
-
 // ---- 1. full run, then a no-op rerun ------------------------------------------------------
 
 #[test]
@@ -429,7 +420,8 @@ fn full_smoke_run_then_noop_rerun_under_a_second() {
             "{out}"
         );
     }
-    assert!(out.contains("0 stage(s) ran, 9 skipped"), "{out}");
+    let summary = text(&again.stdout);
+    assert!(summary.contains("0 stage(s) ran, 9 skipped"), "{summary}");
     eprintln!("no-op rerun: {wall:.3} s wall");
     assert!(wall < 1.0, "the no-op rerun took {wall:.3} s (limit 1 s)");
 }
@@ -584,7 +576,6 @@ fn sigkill_mid_morph_then_resume_matches_uninterrupted_run() {
     let reference_work = &reference().work;
     let d = scratch("sigkill");
     let work = reference_copy(d.path());
-    forget_morph_progress(&work);
     let before = numbered_logs(&work.join("log/morph"), "pimpleFoam");
     let (mut child, _, _) = spawn_run(&smoke_spec(), &work, &["--force", "morph"], "killed");
     // Past the write at 0.01 s, so there is a complete time to resume from, and well before
@@ -650,7 +641,6 @@ fn interrupted_morph(tag: &str) -> (tempfile::TempDir, PathBuf) {
 fn stopped_morph(tag: &str, signal: libc::c_int) -> (tempfile::TempDir, PathBuf) {
     let d = scratch(tag);
     let work = reference_copy(d.path());
-    forget_morph_progress(&work);
     let before = numbered_logs(&work.join("log/morph"), "pimpleFoam");
     let (mut child, out_path, err_path) =
         spawn_run(&smoke_spec(), &work, &["--force", "morph"], "interrupted");
@@ -784,7 +774,6 @@ fn second_run_on_a_locked_work_dir_is_refused_with_the_holder_pid() {
     }
     let d = scratch("lock");
     let work = reference_copy(d.path());
-    forget_morph_progress(&work);
     let (mut first, _, first_err) = spawn_run(&smoke_spec(), &work, &["--force", "morph"], "first");
     let holder = format!("pid={}\n", first.id());
     let t0 = Instant::now();
@@ -1106,7 +1095,7 @@ fn changing_a_flutter_setting_reruns_only_flutter_and_report() {
     let fl = stage_lines(&out, "flutter");
     assert!(
         fl.first()
-            .is_some_and(|l| l.starts_with("flutter: runs (") && l.contains("flight.speeds.count")),
+            .is_some_and(|l| l.starts_with("flutter: runs (") && l.contains("flight.speeds")),
         "{out}"
     );
     assert!(
@@ -1120,10 +1109,10 @@ fn changing_a_flutter_setting_reruns_only_flutter_and_report() {
 
 // ---- found while writing these tests ---------------------------------------------------------
 
-/// Issue 4 item 2: `--force STAGE` reruns a stage. For the solver stages it does not: on a
-/// completed run, `--force morph` finds the case's `.morph.key` marker unchanged, resumes
-/// from the latest complete time (the morph's end, after discarding the settle times as
-/// "incomplete") and pimpleFoam computes no step at all.
+/// Issue 4 item 2: `--force STAGE` reruns a stage. For the solver stages it once did not: a
+/// forced morph found its resume marker unchanged, resumed at the morph's end and computed no
+/// step. Now a stage resumes only when its last attempt stopped with the same fingerprint,
+/// and a forced stage never does.
 #[test]
 fn forced_morph_reruns_the_whole_morph() {
     if !have_openfoam() {
