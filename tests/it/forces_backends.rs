@@ -50,6 +50,7 @@ fn stub_case(dir: &Path, alpha_deg: f64) -> forces::History {
         &ForceQuery {
             function_object: None,
             moments: true,
+            until: None,
         },
     )
     .unwrap()
@@ -201,6 +202,7 @@ fn stub_source_reads_what_materialise_writes() {
         let query = ForceQuery {
             function_object: None,
             moments,
+            until: None,
         };
         let from_files = forces::read_case(tmp.path(), &query).unwrap();
         let read = source.read(&query).unwrap();

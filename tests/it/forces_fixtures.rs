@@ -69,6 +69,7 @@ fn read(name: &str, moments: bool) -> forces::History {
         &ForceQuery {
             function_object: None,
             moments,
+            until: None,
         },
     )
     .unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -191,6 +192,7 @@ fn coefficients(name: &str, fo_rel: &str, stem: &str, names: &[&str]) -> forces:
         force: false,
         moment: false,
         coefficients: names.iter().map(|s| s.to_string()).collect(),
+        until: None,
     };
     stitch::stitch(&Disk, &fixture(name).join(fo_rel), stem, &req).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -295,6 +297,7 @@ fn several_function_objects_need_a_name() {
         &ForceQuery {
             function_object: Some("forces".into()),
             moments: false,
+            until: None,
         },
     )
     .unwrap();
@@ -304,6 +307,7 @@ fn several_function_objects_need_a_name() {
         &ForceQuery {
             function_object: Some("forceCoeffs".into()),
             moments: false,
+            until: None,
         },
     )
     .unwrap_err();

@@ -6,9 +6,13 @@
 //! format fixtures under `openfoam_cases/fixtures/<dialect>/` (whose provenance files say
 //! they are synthetic) are recordings too.
 //!
-//! A [`Recording`] is read in place: only its provenance file and its `postProcessing/`
-//! tree, every file opened by [`Recording::open`].
+//! A [`Recording`] is read in place and never trusted: only its provenance file and the force
+//! files of its `postProcessing/` tree are opened, through a [`Confined`] tree (no symbolic
+//! link is followed, nothing outside the recording is listed or opened), and each read is
+//! bounded (the provenance file by [`PROVENANCE_LIMIT`], force files by the parser's line
+//! limit and the query's `until`).
 
+use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
@@ -17,8 +21,11 @@ use serde::{Deserialize, Serialize};
 
 use super::read::read_output;
 use super::source::{ForceSource, Origin, SourcedHistory};
-use super::tree::{Disk, Tree};
+use super::tree::{Confined, Tree};
 use super::{ForceError, ForceQuery};
+
+/// Largest provenance file read, bytes (a real one is under 1 KiB).
+pub const PROVENANCE_LIMIT: u64 = 1 << 20;
 
 /// Where a recording came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,26 +46,28 @@ pub struct Provenance {
 /// A recorded run: the force source of the `canned` backend.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
-    root: PathBuf,
+    tree: Confined,
 }
 
 impl Recording {
     /// The recording in directory `root`.
     pub fn new(root: impl Into<PathBuf>) -> Self {
-        Recording { root: root.into() }
+        Recording {
+            tree: Confined::new(root),
+        }
     }
 
     /// The recording directory.
     pub fn root(&self) -> &Path {
-        &self.root
+        self.tree.root()
     }
 
-    /// Its `postProcessing/` directory, which must exist.
+    /// Its `postProcessing/` directory, which must exist (and not be a link).
     pub fn post_processing(&self) -> Result<PathBuf, ForceError> {
-        let pp = self.root.join("postProcessing");
-        if !pp.is_dir() {
+        let pp = self.root().join("postProcessing");
+        if !self.tree.is_dir(&pp)? {
             return Err(ForceError::NotFound {
-                path: self.root.clone(),
+                path: self.root().to_path_buf(),
                 what: "recording has no postProcessing/ directory".into(),
             });
         }
@@ -67,9 +76,9 @@ impl Recording {
 
     /// Read and check the provenance file: (what it says, its path).
     pub fn provenance(&self) -> Result<(Provenance, PathBuf), ForceError> {
-        let json = self.root.join("provenance.json");
-        let yaml = self.root.join("provenance.yaml");
-        let (path, parsed) = if json.is_file() {
+        let json = self.root().join("provenance.json");
+        let yaml = self.root().join("provenance.yaml");
+        let (path, parsed) = if self.tree.metadata(&json)?.is_some() {
             let text = self.read_text(&json)?;
             let p = serde_json::from_str::<Provenance>(&text).map_err(|e| {
                 ForceError::Input(format!(
@@ -80,7 +89,7 @@ impl Recording {
                 ))
             });
             (json, p)
-        } else if yaml.is_file() {
+        } else if self.tree.metadata(&yaml)?.is_some() {
             let text = self.read_text(&yaml)?;
             let p = serde_saphyr::from_str::<Provenance>(&text).map_err(|e| {
                 ForceError::Input(format!(
@@ -91,7 +100,7 @@ impl Recording {
             (yaml, p)
         } else {
             return Err(ForceError::NotFound {
-                path: self.root.clone(),
+                path: self.root().to_path_buf(),
                 what: "no provenance.json or provenance.yaml (OpenFOAM version, mesh, command, date) in this recording".into(),
             });
         };
@@ -100,12 +109,19 @@ impl Recording {
         Ok((p, path))
     }
 
-    /// A whole file of the recording, as text.
+    /// A whole file of the recording (at most [`PROVENANCE_LIMIT`] bytes), as text.
     fn read_text(&self, path: &Path) -> Result<String, ForceError> {
         let mut text = String::new();
         self.open(path)?
+            .take(PROVENANCE_LIMIT + 1)
             .read_to_string(&mut text)
             .map_err(|e| ForceError::io(path, e))?;
+        if text.len() as u64 > PROVENANCE_LIMIT {
+            return Err(ForceError::Input(format!(
+                "{}: longer than {PROVENANCE_LIMIT} bytes; expected a short provenance file (openfoam_version, mesh, command, date)",
+                path.display()
+            )));
+        }
         Ok(text)
     }
 }
@@ -132,12 +148,12 @@ impl Tree for Recording {
     type File = BufReader<File>;
 
     fn entries(&self, dir: &Path) -> Result<Vec<(std::ffi::OsString, bool)>, ForceError> {
-        Disk.entries(dir)
+        self.tree.entries(dir)
     }
 
     /// The one place where a file of a recording is opened.
     fn open(&self, path: &Path) -> Result<Self::File, ForceError> {
-        Disk.open(path)
+        self.tree.open(path)
     }
 }
 
@@ -149,7 +165,7 @@ impl ForceSource for Recording {
         Ok(SourcedHistory {
             history,
             origin: Origin::Canned {
-                recording: self.root.clone(),
+                recording: self.root().to_path_buf(),
                 provenance_file,
                 provenance,
             },
@@ -168,73 +184,45 @@ pub struct Replayed {
     pub files: Vec<PathBuf>,
 }
 
-/// Replay `recording/postProcessing/<fo>/...` into `case_dir/postProcessing/`. Each
-/// function-object directory the recording has replaces the case's directory of that name
-/// (so stale segments of an earlier run cannot mix in); others are left alone.
+/// Replay a recording into `case_dir/postProcessing/`: exactly the force files that reading
+/// the recording with the default query parses (so nothing the pipeline does not parse is
+/// copied), after that read has checked them. The function-object directory they come from
+/// replaces the case's directory of that name (so stale segments of an earlier run cannot mix
+/// in); others are left alone.
 pub fn materialise(case_dir: &Path, recording: &Path) -> Result<Replayed, ForceError> {
     let rec = Recording::new(recording);
     let (provenance, provenance_file) = rec.provenance()?;
-    let src = rec.post_processing()?;
-    let dst = case_dir.join("postProcessing");
+    let history = read_output(&rec, &rec.post_processing()?, &ForceQuery::default())?;
     let mut files = Vec::new();
-    let rd = std::fs::read_dir(&src).map_err(|e| ForceError::io(&src, e))?;
-    let mut fos: Vec<_> = rd
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| ForceError::io(&src, e))?;
-    fos.sort_by_key(|e| e.file_name());
-    for fo in fos {
-        if !fo.path().is_dir() {
-            continue;
-        }
-        let target = dst.join(fo.file_name());
-        if target.exists() {
-            std::fs::remove_dir_all(&target).map_err(|source| ForceError::Write {
-                path: target.clone(),
+    let mut replaced = BTreeSet::new();
+    for seg in &history.segments {
+        let rel = seg
+            .path
+            .strip_prefix(recording)
+            .map_err(|_| ForceError::OutsideRoot {
+                path: seg.path.clone(),
+                root: recording.to_path_buf(),
+            })?;
+        // rel = postProcessing/<fo>/<time>/<file>
+        let fo_dir = case_dir.join(rel.iter().take(2).collect::<PathBuf>());
+        if replaced.insert(fo_dir.clone()) && fo_dir.exists() {
+            std::fs::remove_dir_all(&fo_dir).map_err(|source| ForceError::Write {
+                path: fo_dir.clone(),
                 source,
             })?;
         }
-        let rel = Path::new("postProcessing").join(fo.file_name());
-        copy_tree(&rec, &fo.path(), &target, &rel, &mut files)?;
+        let mut bytes = Vec::new();
+        rec.open(&seg.path)?
+            .read_to_end(&mut bytes)
+            .map_err(|e| ForceError::io(&seg.path, e))?;
+        let to = case_dir.join(rel);
+        crate::atomic::write(&to, &bytes)
+            .map_err(|source| ForceError::Write { path: to, source })?;
+        files.push(rel.to_path_buf());
     }
     Ok(Replayed {
         provenance,
         provenance_file,
         files,
     })
-}
-
-/// Copy the regular files under `src` to `dst` (recursively), noting each copied file as
-/// `rel/...` in `files`.
-fn copy_tree(
-    rec: &Recording,
-    src: &Path,
-    dst: &Path,
-    rel: &Path,
-    files: &mut Vec<PathBuf>,
-) -> Result<(), ForceError> {
-    let rd = std::fs::read_dir(src).map_err(|e| ForceError::io(src, e))?;
-    let mut entries: Vec<_> = rd
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| ForceError::io(src, e))?;
-    entries.sort_by_key(|e| e.file_name());
-    for entry in entries {
-        let from = entry.path();
-        let name = entry.file_name();
-        let to = dst.join(&name);
-        let ft = entry.file_type().map_err(|e| ForceError::io(&from, e))?;
-        if ft.is_dir() {
-            copy_tree(rec, &from, &to, &rel.join(&name), files)?;
-        } else if ft.is_file() {
-            let mut bytes = Vec::new();
-            rec.open(&from)?
-                .read_to_end(&mut bytes)
-                .map_err(|e| ForceError::io(&from, e))?;
-            crate::atomic::write(&to, &bytes).map_err(|source| ForceError::Write {
-                path: to.clone(),
-                source,
-            })?;
-            files.push(rel.join(&name));
-        }
-    }
-    Ok(())
 }

@@ -102,6 +102,68 @@ pub enum ForceError {
         t_force: f64,
         t_moment: f64,
     },
+    /// A symbolic link where force output is read. Links are refused, not followed: OpenFOAM
+    /// writes none, and a link would let a recording reach files outside its directory.
+    #[error(
+        "{link}: is a symbolic link (to `{target}`); refused: force output is read only from the regular files and directories inside {root}, never through a link (replace the link by a copy of what it points to)"
+    )]
+    Symlink {
+        link: PathBuf,
+        target: PathBuf,
+        root: PathBuf,
+    },
+    /// A path that is not inside the directory being read (a `..` or an absolute name).
+    #[error("{path}: not inside {root}; refused: force output is read only from inside it")]
+    OutsideRoot { path: PathBuf, root: PathBuf },
+    /// A force file that is not a regular file (a FIFO, socket or device).
+    #[error("{path}: not a regular file; refused: a force file must be a regular file")]
+    NotRegular { path: PathBuf },
+    /// A line longer than any force file holds (the file is not read further).
+    #[error(
+        "{path}:{line}: line longer than {limit} bytes; refused (the longest row of any force file is under 1 KiB): not a force file, or a corrupted one"
+    )]
+    LineTooLong {
+        path: PathBuf,
+        line: usize,
+        limit: usize,
+    },
+    /// A simulated phase without any row of force history.
+    #[error(
+        "force history has no row in the {phase} phase ({} to {} s); it holds {held}",
+        secs(*.start),
+        secs(*.end)
+    )]
+    PhaseNotCovered {
+        phase: &'static str,
+        start: f64,
+        end: f64,
+        /// What the history holds: its time range and its segments.
+        held: String,
+    },
+    /// A gap in the force history longer than the tolerance.
+    #[error(
+        "force history has a gap in the {phase} phase ({} to {} s): no row from t = {} s ({}) to t = {} s ({}), {} s apart, more than the {} s allowed",
+        secs(*.phase_start),
+        secs(*.phase_end),
+        secs(*.from),
+        side(.before, "the phase start"),
+        secs(*.to),
+        side(.after, "the phase end; the history stops before it"),
+        secs(.to - .from),
+        secs(*.max_gap)
+    )]
+    Gap {
+        phase: &'static str,
+        phase_start: f64,
+        phase_end: f64,
+        from: f64,
+        to: f64,
+        max_gap: f64,
+        /// The file of the row before the gap (`None`: the gap starts at the phase start).
+        before: Option<PathBuf>,
+        /// The file of the row after the gap (`None`: the gap runs to the phase end).
+        after: Option<PathBuf>,
+    },
     /// A backend could not write its output.
     #[error("{path}: cannot write: {source}")]
     Write {
@@ -121,4 +183,20 @@ impl ForceError {
             source,
         }
     }
+}
+
+/// The file of a row, for messages, or what stands in place of a missing row.
+fn side(file: &Option<PathBuf>, none: &str) -> String {
+    match file {
+        Some(p) => format!("in {}", p.display()),
+        None => none.to_string(),
+    }
+}
+
+/// A time in seconds for messages: at most 9 decimals, trailing zeros dropped (a difference
+/// of two printed times is shown as `0.012`, not `0.011999999999999999`).
+pub(crate) fn secs(x: f64) -> String {
+    let s = format!("{x:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
 }

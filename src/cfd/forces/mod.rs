@@ -11,7 +11,8 @@
 //!   (ESI `force.dat`/`moment.dat`/`coefficient.dat` in all their layouts, Foundation
 //!   `forces.dat` 2.x–v13 including `movingForces`, `forceCoeffs.dat`), with dialect detection
 //!   from the header.
-//! * [`tree`]: where the files are listed and opened (disk, or memory for the stub).
+//! * [`tree`]: where the files are listed and opened (a directory read without trusting it,
+//!   no link followed; the disk as named; memory for the stub).
 //! * [`stub`] and [`canned`]: the CI aero backends; `materialise` writes their
 //!   `postProcessing/...` into a case directory (until the forces stage reads the sources).
 
@@ -64,4 +65,8 @@ pub struct ForceQuery {
     pub function_object: Option<String>,
     /// Also read the total moment (about the function object's CofR) as `Mx My Mz`.
     pub moments: bool,
+    /// Last time the run needs, s (the pipeline passes morph duration + settle): each file is
+    /// read up to its first row after it, and rows after it are neither stored nor read.
+    /// `None`: every row.
+    pub until: Option<f64>,
 }

@@ -1,12 +1,13 @@
 //! Reading a case's force output: which function object (`postProcessing/<fo>/`), which file
 //! family (ESI `force.dat` + `moment.dat`, Foundation `forces.dat`), its segments stitched,
-//! and the ESI force and moment histories joined side by side.
+//! and the ESI force and moment histories joined side by side. A case on disk is read through
+//! a [`Confined`] tree: no link is followed, nothing outside the case is opened.
 
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
 use super::parse::Request;
 use super::stitch::{self, History};
-use super::tree::{Disk, Tree, time_dirs};
+use super::tree::{Confined, Tree, time_dirs};
 use super::{ForceError, ForceQuery};
 
 /// Force file families, by the file stem OpenFOAM uses.
@@ -22,14 +23,15 @@ enum Family {
 /// case on disk: `case_dir/postProcessing/<fo>/<time>/{force,moment,forces}[_<t>].dat`,
 /// stitched over restarts.
 pub fn read_case(case_dir: &Path, query: &ForceQuery) -> Result<History, ForceError> {
+    let tree = Confined::new(case_dir);
     // Foundation 2.1 wrote `<case>/<fo>/<time>/` without `postProcessing/`.
     let pp = case_dir.join("postProcessing");
-    let pp = if pp.is_dir() {
+    let pp = if tree.metadata(&pp)?.is_some() {
         pp
     } else {
         case_dir.to_path_buf()
     };
-    read_output(&Disk, &pp, query)
+    read_output(&tree, &pp, query)
 }
 
 /// Read the force history of the function object under `pp` (a `postProcessing/`
@@ -40,32 +42,22 @@ pub fn read_output<T: Tree>(
     query: &ForceQuery,
 ) -> Result<History, ForceError> {
     let (fo_dir, family) = find_function_object(tree, pp, query.function_object.as_deref())?;
+    let request = |force: bool, moment: bool| Request {
+        force,
+        moment,
+        coefficients: vec![],
+        until: query.until,
+    };
     match family {
-        Family::Foundation => stitch::stitch(
-            tree,
-            &fo_dir,
-            "forces",
-            &Request {
-                force: true,
-                moment: query.moments,
-                coefficients: vec![],
-            },
-        ),
+        Family::Foundation => {
+            stitch::stitch(tree, &fo_dir, "forces", &request(true, query.moments))
+        }
         Family::Esi => {
-            let force = stitch::stitch(tree, &fo_dir, "force", &Request::force())?;
+            let force = stitch::stitch(tree, &fo_dir, "force", &request(true, false))?;
             if !query.moments {
                 return Ok(force);
             }
-            let moment = stitch::stitch(
-                tree,
-                &fo_dir,
-                "moment",
-                &Request {
-                    force: false,
-                    moment: true,
-                    coefficients: vec![],
-                },
-            )?;
+            let moment = stitch::stitch(tree, &fo_dir, "moment", &request(false, true))?;
             join(force, moment, &fo_dir)
         }
     }
@@ -135,6 +127,16 @@ fn find_function_object<T: Tree>(
     name: Option<&str>,
 ) -> Result<(PathBuf, Family), ForceError> {
     if let Some(name) = name {
+        let mut parts = Path::new(name).components();
+        if !matches!(
+            (parts.next(), parts.next()),
+            (Some(Component::Normal(_)), None)
+        ) {
+            return Err(ForceError::Input(format!(
+                "function object `{name}`: expected the name of a directory of {}",
+                pp.display()
+            )));
+        }
         let dir = pp.join(name);
         return match family_of(tree, &dir)? {
             Some(f) => Ok((dir, f)),

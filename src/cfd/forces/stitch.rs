@@ -5,7 +5,8 @@
 //! Foundation ≤ v8 write these when the plain file already exists). Later segments in that
 //! order are newer: when segment k starts at time t_k, every kept row with t ≥ t_k is dropped
 //! (the newer run recomputed it), which also removes the rows a killed run wrote after its
-//! last field write. Truncation happens while reading, so memory holds only kept rows.
+//! last field write. Truncation happens while reading, so memory holds only kept rows, and
+//! each file is read only up to the request's `until`.
 
 use std::path::{Path, PathBuf};
 
@@ -37,6 +38,8 @@ pub struct Segment {
     /// First and last time read, s (NaN when the file had no rows).
     pub t_first: f64,
     pub t_last: f64,
+    /// Time of the first row after the query's `until`, where reading of this file stopped.
+    pub past_until: Option<f64>,
 }
 
 /// A stitched history: `time[i]` with `columns.len()` values per row in `values`.
@@ -174,7 +177,7 @@ pub fn stitch_files<T: Tree>(
             time.push(t);
             values.extend_from_slice(v);
         })?;
-        if summary.rows == 0 {
+        if summary.rows == 0 && summary.past_until.is_none() {
             warnings.push(Warning {
                 path: path.clone(),
                 line: None,
@@ -193,6 +196,7 @@ pub fn stitch_files<T: Tree>(
             first_row,
             t_first,
             t_last,
+            past_until: summary.past_until,
         });
     }
     Ok(History {

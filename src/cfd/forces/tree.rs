@@ -1,13 +1,23 @@
 //! Read access to a directory tree of function-object output. Every listing and every open
 //! of a force file goes through a [`Tree`], so a force source decides where its files come
-//! from: the file system ([`Disk`]), a recording read in place (`canned::Recording`), or
-//! files held in memory ([`Memory`], the synthetic stub).
+//! from: a directory read without trusting it ([`Confined`]: a case's output, a recording),
+//! the file system as the caller names it ([`Disk`]), or files held in memory ([`Memory`],
+//! the synthetic stub).
+//!
+//! [`Confined`] refuses symbolic links instead of resolving them and confining the result:
+//! OpenFOAM writes no links into its output and a recording is copied from it, so a link is
+//! a mistake or an attempt to reach outside; refusing needs only `lstat` on each component
+//! of the paths the reader builds, where confinement would need canonicalisation and its
+//! pitfalls (link chains, `..` after a link). Each open also refuses a link as its last
+//! component (`O_NOFOLLOW`) and anything that is not a regular file (a FIFO would block, a
+//! device would never end).
 
 use std::collections::BTreeMap;
 use std::ffi::OsString;
-use std::fs::File;
+use std::fs::{File, Metadata, OpenOptions};
 use std::io::{BufRead, BufReader, Cursor};
-use std::path::{Path, PathBuf};
+use std::os::unix::fs::OpenOptionsExt;
+use std::path::{Component, Path, PathBuf};
 
 use super::ForceError;
 use crate::cfd::foam::times;
@@ -16,7 +26,7 @@ use crate::cfd::foam::times;
 pub trait Tree {
     /// A file opened for reading.
     type File: BufRead;
-    /// The entries of `dir`: (name, whether it is a directory, symlinks followed).
+    /// The entries of `dir`: (name, whether it is a directory).
     fn entries(&self, dir: &Path) -> Result<Vec<(OsString, bool)>, ForceError>;
     /// Open the file at `path` for reading.
     fn open(&self, path: &Path) -> Result<Self::File, ForceError>;
@@ -32,7 +42,118 @@ pub fn time_dirs<T: Tree + ?Sized>(
     Ok(times.into_iter().map(|(t, n)| (t, dir.join(n))).collect())
 }
 
-/// The file system as it is.
+/// Size of the read buffer of a force file, bytes.
+const READ_BUFFER: usize = 1 << 17;
+
+/// A directory read without trusting it: only paths below `root`, through no symbolic link,
+/// and only regular files opened. What `root` itself is (a link, or below one) is the
+/// caller's choice and is not checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Confined {
+    root: PathBuf,
+}
+
+impl Confined {
+    /// The tree below `root`.
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Confined { root: root.into() }
+    }
+
+    /// The directory the tree is confined to.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// What is at `path` (not following a link), or `None` when nothing is; a link on the way
+    /// to `path` or at `path` is an error naming it and its target.
+    pub fn metadata(&self, path: &Path) -> Result<Option<Metadata>, ForceError> {
+        let outside = || ForceError::OutsideRoot {
+            path: path.to_path_buf(),
+            root: self.root.clone(),
+        };
+        let rel = path.strip_prefix(&self.root).map_err(|_| outside())?;
+        let mut here = self.root.clone();
+        let mut md = None;
+        for c in rel.components() {
+            let Component::Normal(name) = c else {
+                return Err(outside());
+            };
+            here.push(name);
+            match std::fs::symlink_metadata(&here) {
+                Ok(m) if m.file_type().is_symlink() => return Err(self.symlink(&here)),
+                Ok(m) => md = Some(m),
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+                Err(e) => return Err(ForceError::io(&here, e)),
+            }
+        }
+        match md {
+            Some(m) => Ok(Some(m)),
+            None => std::fs::metadata(&self.root)
+                .map(Some)
+                .map_err(|e| ForceError::io(&self.root, e)),
+        }
+    }
+
+    /// Whether `path` is a directory (false when nothing is there).
+    pub fn is_dir(&self, path: &Path) -> Result<bool, ForceError> {
+        Ok(self.metadata(path)?.is_some_and(|m| m.is_dir()))
+    }
+
+    /// The error for the link at `link`, naming its target.
+    fn symlink(&self, link: &Path) -> ForceError {
+        ForceError::Symlink {
+            link: link.to_path_buf(),
+            target: std::fs::read_link(link).unwrap_or_else(|_| "?".into()),
+            root: self.root.clone(),
+        }
+    }
+}
+
+impl Tree for Confined {
+    type File = BufReader<File>;
+
+    /// The entries of `dir`; a link among them is an error (whether or not the reader would
+    /// have used it), so nothing reached through a link is ever listed or opened.
+    fn entries(&self, dir: &Path) -> Result<Vec<(OsString, bool)>, ForceError> {
+        self.metadata(dir)?;
+        let rd = std::fs::read_dir(dir).map_err(|e| ForceError::io(dir, e))?;
+        let mut out = Vec::new();
+        for entry in rd {
+            let entry = entry.map_err(|e| ForceError::io(dir, e))?;
+            let ft = entry.file_type().map_err(|e| ForceError::io(dir, e))?;
+            if ft.is_symlink() {
+                return Err(self.symlink(&entry.path()));
+            }
+            out.push((entry.file_name(), ft.is_dir()));
+        }
+        Ok(out)
+    }
+
+    fn open(&self, path: &Path) -> Result<Self::File, ForceError> {
+        let not_regular = || ForceError::NotRegular {
+            path: path.to_path_buf(),
+        };
+        match self.metadata(path)? {
+            Some(m) if m.is_file() => {}
+            Some(_) => return Err(not_regular()),
+            None => return Err(ForceError::io(path, std::io::ErrorKind::NotFound.into())),
+        }
+        let f = OpenOptions::new()
+            .read(true)
+            .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
+            .open(path)
+            .map_err(|e| ForceError::io(path, e))?;
+        // Checked again on the open file: what was checked by name may have been replaced.
+        let m = f.metadata().map_err(|e| ForceError::io(path, e))?;
+        if !m.is_file() {
+            return Err(not_regular());
+        }
+        Ok(BufReader::with_capacity(READ_BUFFER, f))
+    }
+}
+
+/// The file system as it is, links followed: for paths the caller chose itself. The force
+/// sources read through [`Confined`].
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Disk;
 
@@ -51,7 +172,7 @@ impl Tree for Disk {
 
     fn open(&self, path: &Path) -> Result<Self::File, ForceError> {
         let f = File::open(path).map_err(|e| ForceError::io(path, e))?;
-        Ok(BufReader::with_capacity(1 << 17, f))
+        Ok(BufReader::with_capacity(READ_BUFFER, f))
     }
 }
 

@@ -34,7 +34,7 @@ pub use columns::{Column, Component, Quantity};
 #[doc(hidden)]
 pub use fuzz::fuzz_one;
 pub use header::{Dialect, Header};
-pub use reader::{FileSummary, parse_reader};
+pub use reader::{FileSummary, LINE_LIMIT, META_LIMIT, parse_reader};
 pub use resolve::Request;
 
 #[cfg(test)]
@@ -160,5 +160,74 @@ mod tests {
             m.contains("force.dat:4:") && m.contains("force_total_x"),
             "{m}"
         );
+    }
+
+    #[test]
+    fn reading_stops_after_until() {
+        let req = Request {
+            until: Some(0.001),
+            ..Request::force()
+        };
+        // The row after `until` is garbage beyond its time: it is never parsed further.
+        let text = format!("{V1912}0.003\t(x)\n");
+        let (s, rows) = run(&text, "force.dat", &req).unwrap();
+        assert_eq!(rows, vec![(0.001, vec![1.0, 2.0, 3.0])]);
+        assert_eq!((s.rows, s.past_until), (1, Some(0.002)));
+        // Within round-off of `until`, a row still counts.
+        let req = Request {
+            until: Some(0.0019999999999999),
+            ..Request::force()
+        };
+        let (s, _) = run(V1912, "force.dat", &req).unwrap();
+        assert_eq!((s.rows, s.past_until), (2, None));
+    }
+
+    #[test]
+    fn a_repeated_time_keeps_the_later_row_and_warns_when_it_differs() {
+        let last = "0.002\t(4 5 6)\t(2 2.5 3)\t(2 2.5 3)\n";
+        // runTimeControl's duplicate final row: one row kept, nothing to warn about.
+        let (s, rows) = run(&format!("{V1912}{last}"), "force.dat", &Request::force()).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!((s.rows, s.repeated_time_rows), (2, 1));
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+        // Other values at the same time: the later row is kept, with a warning naming its line.
+        let other = "0.002\t(7 8 9)\t(3 4 4.5)\t(4 4 4.5)\n";
+        let (s, rows) = run(&format!("{V1912}{other}"), "force.dat", &Request::force()).unwrap();
+        assert_eq!(rows[1], (0.002, vec![7.0, 8.0, 9.0]));
+        assert_eq!(s.warnings.len(), 1);
+        assert_eq!(s.warnings[0].line, Some(7));
+        assert!(
+            s.warnings[0].message.contains("later row"),
+            "{:?}",
+            s.warnings
+        );
+    }
+
+    #[test]
+    fn an_overlong_line_is_refused_without_holding_it() {
+        // A line straddling buffer refills (carried) and one inside one buffer fill.
+        let long = "1".repeat(LINE_LIMIT);
+        for cap in [64, 1 << 17] {
+            let text = format!("{V1912}0.003 {long}\n");
+            let r = std::io::BufReader::with_capacity(cap, text.as_bytes());
+            let e =
+                parse_reader(r, Path::new("force.dat"), &Request::force(), |_, _| {}).unwrap_err();
+            assert!(
+                matches!(e, ForceError::LineTooLong { line: 7, .. }),
+                "cap {cap}: {e}"
+            );
+        }
+        // A line just under the limit is read (and fails as a row, not as a line).
+        let text = format!("{V1912}0.003 {}\n", "1 ".repeat((LINE_LIMIT - 7) / 2));
+        let e = run(&text, "force.dat", &Request::force()).unwrap_err();
+        assert!(matches!(e, ForceError::FieldCount { line: 7, .. }), "{e}");
+    }
+
+    #[test]
+    fn header_entries_are_capped() {
+        let many: String = (0..1000).map(|i| format!("# k{i} : v\n")).collect();
+        let (s, rows) = run(&format!("{many}{V1912}"), "force.dat", &Request::force()).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(s.header.unwrap().meta.len(), META_LIMIT);
     }
 }

@@ -1,6 +1,12 @@
 //! One file, line by line: lines taken straight from the reader's buffer, comment lines
 //! feeding the header (title, `key : value` entries, the `# Time` column header), data rows
 //! parsed and handed to the caller's sink.
+//!
+//! What one file may cost is bounded: a line longer than [`LINE_LIMIT`] is an error (it is
+//! never held whole), at most [`META_LIMIT`] `key : value` lines are kept, and reading stops at
+//! the first row after the request's `until`. A row is handed on when the next row's time is
+//! known, so a row that repeats the previous time can replace it: the sink sees strictly
+//! increasing times.
 
 use std::io::BufRead;
 use std::path::Path;
@@ -8,11 +14,18 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::header::{
-    FileKind, Header, kind_from_name, kind_from_title_text, parse_header, strip_time_word,
+    Dialect, FileKind, Header, kind_from_name, kind_from_title_text, parse_header, strip_time_word,
 };
 use super::resolve::{Plan, Request, resolve};
 use super::row::{SEP, parse_row};
 use crate::cfd::forces::{ForceError, Warning};
+
+/// Longest line read, bytes with its newline (the longest row of any force file, Foundation
+/// v8 with local forces at writePrecision 12, is under 1 KiB).
+pub const LINE_LIMIT: usize = 1 << 16;
+
+/// Most `key : value` comment lines kept from before the header (real files have under 10).
+pub const META_LIMIT: usize = 64;
 
 /// Result of parsing one file (the rows went to the caller's sink).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -21,11 +34,21 @@ pub struct FileSummary {
     pub header: Option<Header>,
     /// Rows delivered to the sink.
     pub rows: usize,
-    /// Rows skipped because they repeated the previous time (Foundation ≤ v4 writes the
-    /// local-coordinate values as a second row with the same time).
+    /// Rows that repeated the previous row's time: Foundation <= v4 writes the local-coordinate
+    /// values as a second row (the first is kept); OpenFOAM v1912's `runTimeControl` writes
+    /// the final row twice when it ends a run (the later is kept).
     pub repeated_time_rows: usize,
+    /// Time of the first row after the request's `until`, where reading stopped.
+    pub past_until: Option<f64>,
     /// Warnings (truncated last line, repeated rows).
     pub warnings: Vec<Warning>,
+}
+
+/// Rows that repeated a time with other values than the row before.
+#[derive(Debug, Default)]
+struct Differing {
+    rows: usize,
+    first_line: usize,
 }
 
 /// Per-file parsing state, fed one line at a time.
@@ -40,7 +63,16 @@ struct State<'a, F> {
     meta: Vec<(String, String)>,
     summary: FileSummary,
     vals: Vec<f64>,
+    /// The outputs of the row at `prev_t`, not yet handed on when `pending`.
     out: Vec<f64>,
+    /// The outputs of a row repeating `prev_t`.
+    repeat: Vec<f64>,
+    pending: bool,
+    /// Of two rows with the same time, keep the first (Foundation forces layouts).
+    keep_first: bool,
+    differing: Differing,
+    /// `until` with its round-off allowance (infinite without one).
+    cut: f64,
     line_no: usize,
     prev_t: f64,
     first_comment: bool,
@@ -64,12 +96,12 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
             return Ok(true);
         }
         self.first_comment = false;
-        let (Some(h), Some(p)) = (&self.header, &self.plan) else {
+        if self.plan.is_none() {
             return Err(ForceError::MissingHeader {
                 path: self.path.to_path_buf(),
                 line: self.line_no,
             });
-        };
+        }
         if !complete {
             self.summary.warnings.push(Warning {
                 path: self.path.to_path_buf(),
@@ -78,10 +110,22 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
             });
             return Ok(false);
         }
-        self.data_seen = true;
+        self.row(line, start)
+    }
+
+    /// A data row: hand on the previous one once this one's time is later; stop after `until`.
+    fn row(&mut self, line: &[u8], start: usize) -> Result<bool, ForceError> {
+        let (Some(h), Some(p)) = (&self.header, &self.plan) else {
+            unreachable!("rows are parsed only after the header");
+        };
         let t = parse_row(line, start, &mut self.vals, h, p, self.path, self.line_no)?;
+        self.data_seen = true;
+        if t > self.cut {
+            self.summary.past_until = Some(t);
+            return Ok(false);
+        }
         if t == self.prev_t {
-            self.summary.repeated_time_rows += 1;
+            self.repeated(self.line_no);
             return Ok(true);
         }
         if t < self.prev_t {
@@ -92,19 +136,40 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
                 previous: self.prev_t,
             });
         }
+        self.flush();
         self.prev_t = t;
-        self.out.clear();
-        for s in &p.sums {
-            // Total of the parts: F = F_p + F_v (+ F_porous) when no total column exists.
-            let v = match s.as_slice() {
-                [i] => self.vals[*i],
-                _ => s.iter().map(|&i| self.vals[i]).sum(),
-            };
-            self.out.push(v);
+        if let Some(p) = &self.plan {
+            totals(&p.sums, &self.vals, &mut self.out);
         }
-        (self.sink)(t, &self.out);
-        self.summary.rows += 1;
+        self.pending = true;
         Ok(true)
+    }
+
+    /// A row with the time of the row before: kept in its place unless the layout keeps the
+    /// first (noted when the values differ).
+    fn repeated(&mut self, line_no: usize) {
+        self.summary.repeated_time_rows += 1;
+        if self.keep_first {
+            return;
+        }
+        let Some(p) = &self.plan else { return };
+        totals(&p.sums, &self.vals, &mut self.repeat);
+        if self.repeat != self.out {
+            if self.differing.rows == 0 {
+                self.differing.first_line = line_no;
+            }
+            self.differing.rows += 1;
+            std::mem::swap(&mut self.out, &mut self.repeat);
+        }
+    }
+
+    /// Hand the pending row to the sink.
+    fn flush(&mut self) {
+        if self.pending {
+            (self.sink)(self.prev_t, &self.out);
+            self.summary.rows += 1;
+            self.pending = false;
+        }
     }
 
     fn comment(&mut self, line: &[u8], start: usize) -> Result<(), ForceError> {
@@ -141,13 +206,19 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
                 }
             }
             self.plan = Some(resolve(&h, self.request, self.path)?);
+            self.keep_first = matches!(
+                h.dialect,
+                Dialect::FoundationForcesComma | Dialect::FoundationForces3Group
+            );
             self.vals.clear();
             self.vals.resize(h.columns.len(), 0.0);
             self.header = Some(h);
         } else if self.header.is_none() {
             if self.first_comment && !text.contains(':') {
                 self.kind_from_title = kind_from_title_text(text);
-            } else if let Some((k, v)) = text.split_once(':') {
+            } else if let Some((k, v)) = text.split_once(':')
+                && self.meta.len() < META_LIMIT
+            {
                 self.meta.push((k.trim().to_string(), v.trim().to_string()));
             }
         }
@@ -175,10 +246,18 @@ impl<'a, F: FnMut(f64, &[f64])> State<'a, F> {
                 header: None,
                 rows: 0,
                 repeated_time_rows: 0,
+                past_until: None,
                 warnings: Vec::new(),
             },
             vals: Vec::new(),
             out: Vec::new(),
+            repeat: Vec::new(),
+            pending: false,
+            keep_first: false,
+            differing: Differing::default(),
+            cut: request
+                .until
+                .map_or(f64::INFINITY, |u| u + 1e-9 * u.abs().max(1.0)),
             line_no: 0,
             prev_t: f64::NEG_INFINITY,
             first_comment: true,
@@ -186,32 +265,71 @@ impl<'a, F: FnMut(f64, &[f64])> State<'a, F> {
         }
     }
 
-    /// After the last line: the summary, with a warning for repeated-time rows.
-    fn finish(self) -> FileSummary {
+    /// After the last line: the pending row handed on; the summary, with a warning for
+    /// repeated-time rows that were dropped or differed.
+    fn finish(mut self) -> FileSummary {
+        self.flush();
         let mut summary = self.summary;
-        if summary.repeated_time_rows > 0 {
-            summary.warnings.push(Warning {
-                path: self.path.to_path_buf(),
-                line: None,
-                message: format!(
+        let warn = |message: String, line: Option<usize>| Warning {
+            path: self.path.to_path_buf(),
+            line,
+            message,
+        };
+        if self.keep_first && summary.repeated_time_rows > 0 {
+            summary.warnings.push(warn(
+                format!(
                     "{} rows repeated the previous time and were skipped (the first row of a time is kept; Foundation <= v4 writes local-coordinate values as a second row)",
                     summary.repeated_time_rows
                 ),
-            });
+                None,
+            ));
+        }
+        if self.differing.rows > 0 {
+            summary.warnings.push(warn(
+                format!(
+                    "{} rows repeated the previous row's time with other values (the first here); the later row of each time was kept",
+                    self.differing.rows
+                ),
+                Some(self.differing.first_line),
+            ));
         }
         summary.header = self.header;
         summary
     }
 }
 
+/// The outputs of a row: each the value of one column or the total of its parts,
+/// F = F_p + F_v (+ F_porous), when the file has no total column.
+fn totals(sums: &[Vec<usize>], vals: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    for s in sums {
+        let v = match s.as_slice() {
+            [i] => vals[*i],
+            _ => s.iter().map(|&i| vals[i]).sum(),
+        };
+        out.push(v);
+    }
+}
+
+/// The error for a line longer than [`LINE_LIMIT`].
+fn too_long(path: &Path, line: usize) -> ForceError {
+    ForceError::LineTooLong {
+        path: path.to_path_buf(),
+        line,
+        limit: LINE_LIMIT,
+    }
+}
+
 /// Parse one file from `reader`, calling `sink(time, outputs)` for every data row, where
-/// `outputs` follows [`Request::output_names`]. `path` is used for messages and for the file
-/// kind when the title line is missing (`moment*.dat`, `coefficient*.dat`, `forceCoeffs*.dat`).
+/// `outputs` follows [`Request::output_names`] and times strictly increase. `path` is used for
+/// messages and for the file kind when the title line is missing (`moment*.dat`,
+/// `coefficient*.dat`, `forceCoeffs*.dat`).
 ///
 /// Lines are taken straight from the reader's buffer (a line that straddles two buffer
-/// fills is copied once), so memory is the reader's buffer plus the longest line. Fields the
-/// request does not need are checked to look like finite numbers (digits, sign, point,
-/// exponent; `nan`/`inf` rejected) but not converted.
+/// fills is copied once), so memory is the reader's buffer plus the longest line, at most
+/// [`LINE_LIMIT`]. Fields the request does not need are checked to look like finite numbers
+/// (digits, sign, point, exponent; `nan`/`inf` rejected) but not converted. Reading stops at
+/// the first row after `request.until`.
 pub fn parse_reader<R, F>(
     mut reader: R,
     path: &Path,
@@ -235,28 +353,33 @@ where
         let len = chunk.len();
         let mut pos = 0;
         if !carry.is_empty() {
-            match memchr::memchr(b'\n', chunk) {
-                Some(k) => {
-                    carry.extend_from_slice(&chunk[..=k]);
-                    pos = k + 1;
-                    let go = st.line(&carry, true)?;
-                    carry.clear();
-                    if !go {
-                        break 'read;
-                    }
-                }
-                None => {
-                    carry.extend_from_slice(chunk);
-                    reader.consume(len);
-                    continue;
-                }
+            let k = memchr::memchr(b'\n', chunk).map_or(len, |k| k + 1);
+            if carry.len() + k > LINE_LIMIT {
+                return Err(too_long(path, st.line_no + 1));
+            }
+            carry.extend_from_slice(&chunk[..k]);
+            if k == len && chunk[len - 1] != b'\n' {
+                reader.consume(len);
+                continue;
+            }
+            pos = k;
+            let go = st.line(&carry, true)?;
+            carry.clear();
+            if !go {
+                break 'read;
             }
         }
         while let Some(k) = memchr::memchr(b'\n', &chunk[pos..]) {
+            if k >= LINE_LIMIT {
+                return Err(too_long(path, st.line_no + 1));
+            }
             if !st.line(&chunk[pos..pos + k + 1], true)? {
                 break 'read;
             }
             pos += k + 1;
+        }
+        if len - pos > LINE_LIMIT {
+            return Err(too_long(path, st.line_no + 1));
         }
         carry.extend_from_slice(&chunk[pos..]);
         reader.consume(len);

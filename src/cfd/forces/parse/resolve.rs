@@ -9,7 +9,8 @@ use super::columns::{Column, Component, Quantity};
 use super::header::Header;
 use crate::cfd::forces::ForceError;
 
-/// What the caller keeps from each row (memory is bounded by these columns).
+/// What the caller keeps: which columns of each row, and the rows up to which time (memory is
+/// bounded by these).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Request {
     /// Keep the total force as `Fx Fy Fz` (N).
@@ -18,6 +19,10 @@ pub struct Request {
     pub moment: bool,
     /// Keep these coefficient columns by header name (e.g. `Cl`, `Cd`).
     pub coefficients: Vec<String>,
+    /// Last time needed, s: a file is read up to its first row after it (that row and the
+    /// rest of the file are neither stored nor read; a row within a relative 1e-9 above it,
+    /// the round-off of a sum such as duration + settle, still counts). `None`: every row.
+    pub until: Option<f64>,
 }
 
 impl Request {
