@@ -11,12 +11,14 @@
 //!   (ESI `force.dat`/`moment.dat`/`coefficient.dat` in all their layouts, Foundation
 //!   `forces.dat` 2.x–v13 including `movingForces`, `forceCoeffs.dat`), with dialect detection
 //!   from the header.
+//! * [`coverage`]: whether a history covers every simulated phase without a gap.
 //! * [`tree`]: where the files are listed and opened (a directory read without trusting it,
 //!   no link followed; the disk as named; memory for the stub).
 //! * [`stub`] and [`canned`]: the CI aero backends; `materialise` writes their
 //!   `postProcessing/...` into a case directory (until the forces stage reads the sources).
 
 pub mod canned;
+pub mod coverage;
 mod error;
 pub mod parse;
 pub mod read;
@@ -30,6 +32,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
+pub use coverage::{PhaseSpan, check_coverage};
 pub use error::ForceError;
 pub use parse::{Dialect, Request};
 pub use read::read_case;
