@@ -21,7 +21,7 @@ use serde_json::{Value, json};
 use crate::cfd::foam::case::{self as foamcase, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS};
 use crate::cfd::foam::version::{self, Installation};
 use crate::cfd::foam::{Case, CaseParams, MeshParams, Stage as FoamStage};
-use crate::cfd::forces::{self, ForceQuery};
+use crate::cfd::forces;
 use crate::cfd::geometry::WingGeometry;
 use crate::cfd::slopes::{self, EvalTimes, SlopeConfig};
 use crate::engine::fingerprint::{canonical_json, sha256_hex};
@@ -524,16 +524,27 @@ impl<'a> Pipeline<'a> {
 
     // ---- forces, slopes, coupling ----------------------------------------------------------
 
+    /// The times the run simulates, which its force history must cover.
+    fn run_times(&self) -> forces::RunTimes {
+        let cfd = self.cfd();
+        forces::RunTimes {
+            duration: cfd.morph.duration,
+            settle: cfd.morph.settle,
+            time_step: cfd.solver.time_step,
+        }
+    }
+
     fn forces(&self, _ctx: &StageContext, backend: AeroBackend) -> Result<Outputs, StageError> {
         let cfd = self.cfd();
         let case = self.case();
+        let run = self.run_times();
         let dir = match backend {
             AeroBackend::Openfoam => case.layout.unsteady.clone(),
             AeroBackend::Canned => {
                 let dir = self.work.join("forces").join("canned");
                 remove_dir(&dir)?;
-                let replayed =
-                    forces::canned::materialise(&dir, &self.recording()).map_err(failed)?;
+                let replayed = forces::canned::materialise(&dir, &self.recording(), &run)
+                    .map_err(failed)?;
                 eprintln!(
                     "forces: replaying {} ({}, {})",
                     replayed.provenance_file.display(),
@@ -560,7 +571,7 @@ impl<'a> Pipeline<'a> {
                 dir
             }
         };
-        let history = forces::read_case(&dir, &ForceQuery::default()).map_err(failed)?;
+        let history = forces::read_run(&dir, &run).map_err(failed)?;
         let warnings: Vec<String> = history.warnings.iter().map(|w| w.to_string()).collect();
         for w in &warnings {
             eprintln!("forces: warning: {w}");
@@ -592,7 +603,7 @@ impl<'a> Pipeline<'a> {
 
     fn slopes(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let dir = self.work.join(upstream_path(ctx, "forces", "case")?);
-        let history = forces::read_case(&dir, &ForceQuery::default()).map_err(failed)?;
+        let history = forces::read_run(&dir, &self.run_times()).map_err(failed)?;
         let derived = slopes::derive(&history, &self.slope_config(), None).map_err(failed)?;
         let results = self.results_dir();
         crate::results::write_csv(&results.join("forces.csv"), &derived.forces).map_err(failed)?;

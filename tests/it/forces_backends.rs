@@ -158,6 +158,13 @@ fn pair_of_runs_gives_the_same_slope_for_a_linear_section() {
     assert!(slopes::derive(&h2, &slope_cfg(2.0), Some((&h2, 2.0))).is_err());
 }
 
+/// The times the format fixtures cover: rows every 0.01 s from 0.01 to 0.25 s.
+const FIXTURE_RUN: forces::RunTimes = forces::RunTimes {
+    duration: 0.2,
+    settle: 0.05,
+    time_step: 0.01,
+};
+
 #[test]
 fn canned_replays_a_recording_with_its_provenance() {
     let rec = crate::util::repo().join("openfoam_cases/fixtures/esi-v1912");
@@ -169,7 +176,7 @@ fn canned_replays_a_recording_with_its_provenance() {
         "junk",
     )
     .unwrap();
-    let out = canned::materialise(tmp.path(), &rec).unwrap();
+    let out = canned::materialise(tmp.path(), &rec, &FIXTURE_RUN).unwrap();
     assert!(out.provenance.openfoam_version.contains("synthetic"));
     assert!(
         out.files
@@ -184,7 +191,7 @@ fn canned_replays_a_recording_with_its_provenance() {
     // No provenance: refused, naming the recording.
     let bare = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(bare.path().join("postProcessing/forces/0")).unwrap();
-    let e = canned::materialise(tmp.path(), bare.path()).unwrap_err();
+    let e = canned::materialise(tmp.path(), bare.path(), &FIXTURE_RUN).unwrap_err();
     assert!(matches!(e, ForceError::NotFound { .. }), "{e}");
     assert!(e.to_string().contains("provenance"), "{e}");
 }

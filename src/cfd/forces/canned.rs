@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::read::read_output;
 use super::source::{ForceSource, Origin, SourcedHistory};
 use super::tree::{Confined, Tree};
+use super::coverage::RunTimes;
 use super::{ForceError, ForceQuery};
 
 /// Largest provenance file read, bytes (a real one is under 1 KiB).
@@ -109,6 +110,16 @@ impl Recording {
         Ok((p, path))
     }
 
+    /// The first `len` bytes of a file of the recording (the part a read parsed).
+    fn read_prefix(&self, path: &Path, len: u64) -> Result<Vec<u8>, ForceError> {
+        let mut bytes = Vec::new();
+        self.open(path)?
+            .take(len)
+            .read_to_end(&mut bytes)
+            .map_err(|e| ForceError::io(path, e))?;
+        Ok(bytes)
+    }
+
     /// A whole file of the recording (at most [`PROVENANCE_LIMIT`] bytes), as text.
     fn read_text(&self, path: &Path) -> Result<String, ForceError> {
         let mut text = String::new();
@@ -184,15 +195,22 @@ pub struct Replayed {
     pub files: Vec<PathBuf>,
 }
 
-/// Replay a recording into `case_dir/postProcessing/`: exactly the force files that reading
-/// the recording with the default query parses (so nothing the pipeline does not parse is
-/// copied), after that read has checked them. The function-object directory they come from
-/// replaces the case's directory of that name (so stale segments of an earlier run cannot mix
-/// in); others are left alone.
-pub fn materialise(case_dir: &Path, recording: &Path) -> Result<Replayed, ForceError> {
+/// Replay a recording into `case_dir/postProcessing/` for a run of times `run`: the recording
+/// is read as the run needs it ([`RunTimes::query`]) and checked to cover the run's phases
+/// (so the errors name the recording's files), then exactly what that read parsed is copied:
+/// the force files it opened, each up to where reading stopped (rows after the run's end
+/// time are not copied). The function-object directory they come from replaces the case's
+/// directory of that name (so stale segments of an earlier run cannot mix in); others are
+/// left alone.
+pub fn materialise(
+    case_dir: &Path,
+    recording: &Path,
+    run: &RunTimes,
+) -> Result<Replayed, ForceError> {
     let rec = Recording::new(recording);
     let (provenance, provenance_file) = rec.provenance()?;
-    let history = read_output(&rec, &rec.post_processing()?, &ForceQuery::default())?;
+    let history = read_output(&rec, &rec.post_processing()?, &run.query())?;
+    run.check(&history)?;
     let mut files = Vec::new();
     let mut replaced = BTreeSet::new();
     for seg in &history.segments {
@@ -211,11 +229,8 @@ pub fn materialise(case_dir: &Path, recording: &Path) -> Result<Replayed, ForceE
                 source,
             })?;
         }
-        let mut bytes = Vec::new();
-        rec.open(&seg.path)?
-            .read_to_end(&mut bytes)
-            .map_err(|e| ForceError::io(&seg.path, e))?;
         let to = case_dir.join(rel);
+        let bytes = rec.read_prefix(&seg.path, seg.bytes)?;
         crate::atomic::write(&to, &bytes)
             .map_err(|source| ForceError::Write { path: to, source })?;
         files.push(rel.to_path_buf());

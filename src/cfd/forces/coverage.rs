@@ -7,8 +7,54 @@
 use serde::Serialize;
 
 use super::error::secs;
-use super::{ForceError, History};
+use super::{ForceError, ForceQuery, History};
 use crate::physics::morph::Phase;
+
+/// Largest gap allowed between consecutive rows, in solver time steps. OpenFOAM writes a
+/// force row every time step, and one step passes between a phase's start and its first
+/// row; three leave room for round-off in the printed times and nothing more.
+pub const GAP_STEPS: f64 = 3.0;
+
+/// The times a run simulated, from its spec: what its force history must cover.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunTimes {
+    /// Morph duration T, s.
+    pub duration: f64,
+    /// Settle time after the morph, s (0: none).
+    pub settle: f64,
+    /// Solver time step, s.
+    pub time_step: f64,
+}
+
+impl RunTimes {
+    /// The last simulated time, T + settle, s.
+    pub fn end(&self) -> f64 {
+        self.duration + self.settle
+    }
+
+    /// The phases the history must cover.
+    pub fn phases(&self) -> Vec<PhaseSpan> {
+        PhaseSpan::of_run(self.duration, self.settle)
+    }
+
+    /// The largest gap allowed between rows, s: [`GAP_STEPS`] time steps.
+    pub fn max_gap(&self) -> f64 {
+        GAP_STEPS * self.time_step
+    }
+
+    /// The query that reads what the run needs: the total force up to its end time.
+    pub fn query(&self) -> ForceQuery {
+        ForceQuery {
+            until: Some(self.end()),
+            ..ForceQuery::default()
+        }
+    }
+
+    /// Check that `history` covers every phase of the run ([`check_coverage`]).
+    pub fn check(&self, history: &History) -> Result<(), ForceError> {
+        check_coverage(history, &self.phases(), self.max_gap())
+    }
+}
 
 /// One simulated phase the history must cover, times in s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -178,6 +224,7 @@ mod tests {
                 t_first: times.first().copied().unwrap_or(f64::NAN),
                 t_last: times.last().copied().unwrap_or(f64::NAN),
                 past_until: None,
+                bytes: 0,
             });
             h.time.extend_from_slice(times);
             h.values.extend(times.iter().map(|_| 1.0));

@@ -32,10 +32,10 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-pub use coverage::{PhaseSpan, check_coverage};
+pub use coverage::{PhaseSpan, RunTimes, check_coverage};
 pub use error::ForceError;
 pub use parse::{Dialect, Request};
-pub use read::read_case;
+pub use read::{read_case, read_run};
 pub use source::{ForceSource, OpenFoamCase, Origin, SourcedHistory};
 pub use stitch::{History, Segment};
 

@@ -5,6 +5,7 @@
 
 use std::path::{Component, Path, PathBuf};
 
+use super::coverage::RunTimes;
 use super::parse::Request;
 use super::stitch::{self, History};
 use super::tree::{Confined, Tree, time_dirs};
@@ -32,6 +33,14 @@ pub fn read_case(case_dir: &Path, query: &ForceQuery) -> Result<History, ForceEr
         case_dir.to_path_buf()
     };
     read_output(&tree, &pp, query)
+}
+
+/// The force history a run needs from `case_dir` ([`RunTimes::query`]: up to the run's end
+/// time), checked to cover every phase of the run without a gap ([`RunTimes::check`]).
+pub fn read_run(case_dir: &Path, run: &RunTimes) -> Result<History, ForceError> {
+    let history = read_case(case_dir, &run.query())?;
+    run.check(&history)?;
+    Ok(history)
 }
 
 /// Read the force history of the function object under `pp` (a `postProcessing/`

@@ -40,6 +40,9 @@ pub struct Segment {
     pub t_last: f64,
     /// Time of the first row after the query's `until`, where reading of this file stopped.
     pub past_until: Option<f64>,
+    /// Length of the part of the file that was read, bytes (the whole file unless reading
+    /// stopped after `until`).
+    pub bytes: u64,
 }
 
 /// A stitched history: `time[i]` with `columns.len()` values per row in `values`.
@@ -197,6 +200,7 @@ pub fn stitch_files<T: Tree>(
             t_first,
             t_last,
             past_until: summary.past_until,
+            bytes: summary.bytes,
         });
     }
     Ok(History {

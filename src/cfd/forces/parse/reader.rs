@@ -40,6 +40,9 @@ pub struct FileSummary {
     pub repeated_time_rows: usize,
     /// Time of the first row after the request's `until`, where reading stopped.
     pub past_until: Option<f64>,
+    /// Length of the part of the file that was read, bytes: every line before the row past
+    /// `until` when reading stopped there, else every line (the file up to where it ended).
+    pub bytes: u64,
     /// Warnings (truncated last line, repeated rows).
     pub warnings: Vec<Warning>,
 }
@@ -74,6 +77,9 @@ struct State<'a, F> {
     /// `until` with its round-off allowance (infinite without one).
     cut: f64,
     line_no: usize,
+    /// Bytes of the lines handed to [`State::line`] so far, and where the last one starts.
+    offset: u64,
+    line_start: u64,
     prev_t: f64,
     first_comment: bool,
     data_seen: bool,
@@ -83,6 +89,8 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
     /// Handle one line (with its `\n` unless `complete` is false). Returns false to stop.
     fn line(&mut self, raw: &[u8], complete: bool) -> Result<bool, ForceError> {
         self.line_no += 1;
+        self.line_start = self.offset;
+        self.offset += raw.len() as u64;
         let mut end = raw.len();
         while end > 0 && matches!(raw[end - 1], b'\n' | b'\r') {
             end -= 1;
@@ -122,6 +130,7 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
         self.data_seen = true;
         if t > self.cut {
             self.summary.past_until = Some(t);
+            self.offset = self.line_start;
             return Ok(false);
         }
         if t == self.prev_t {
@@ -247,6 +256,7 @@ impl<'a, F: FnMut(f64, &[f64])> State<'a, F> {
                 rows: 0,
                 repeated_time_rows: 0,
                 past_until: None,
+                bytes: 0,
                 warnings: Vec::new(),
             },
             vals: Vec::new(),
@@ -259,6 +269,8 @@ impl<'a, F: FnMut(f64, &[f64])> State<'a, F> {
                 .until
                 .map_or(f64::INFINITY, |u| u + 1e-9 * u.abs().max(1.0)),
             line_no: 0,
+            offset: 0,
+            line_start: 0,
             prev_t: f64::NEG_INFINITY,
             first_comment: true,
             data_seen: false,
@@ -270,6 +282,7 @@ impl<'a, F: FnMut(f64, &[f64])> State<'a, F> {
     fn finish(mut self) -> FileSummary {
         self.flush();
         let mut summary = self.summary;
+        summary.bytes = self.offset;
         let warn = |message: String, line: Option<usize>| Warning {
             path: self.path.to_path_buf(),
             line,
