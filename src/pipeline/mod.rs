@@ -543,8 +543,8 @@ impl<'a> Pipeline<'a> {
             AeroBackend::Canned => {
                 let dir = self.work.join("forces").join("canned");
                 remove_dir(&dir)?;
-                let replayed = forces::canned::materialise(&dir, &self.recording(), &run)
-                    .map_err(failed)?;
+                let replayed =
+                    forces::canned::materialise(&dir, &self.recording(), &run).map_err(failed)?;
                 eprintln!(
                     "forces: replaying {} ({}, {})",
                     replayed.provenance_file.display(),

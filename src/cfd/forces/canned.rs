@@ -19,10 +19,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::coverage::RunTimes;
 use super::read::read_output;
 use super::source::{ForceSource, Origin, SourcedHistory};
 use super::tree::{Confined, Tree};
-use super::coverage::RunTimes;
 use super::{ForceError, ForceQuery};
 
 /// Largest provenance file read, bytes (a real one is under 1 KiB).

@@ -175,14 +175,20 @@ mod tests {
         assert_eq!((s.rows, s.past_until), (1, Some(0.002)));
         // What was read ends where the row after `until` starts.
         let kept = &text[..s.bytes as usize];
-        assert!(kept.ends_with("\n") && text[kept.len()..].starts_with("0.002"), "{kept}");
+        assert!(
+            kept.ends_with("\n") && text[kept.len()..].starts_with("0.002"),
+            "{kept}"
+        );
         // Within round-off of `until`, a row still counts.
         let req = Request {
             until: Some(0.0019999999999999),
             ..Request::force()
         };
         let (s, _) = run(V1912, "force.dat", &req).unwrap();
-        assert_eq!((s.rows, s.past_until, s.bytes), (2, None, V1912.len() as u64));
+        assert_eq!(
+            (s.rows, s.past_until, s.bytes),
+            (2, None, V1912.len() as u64)
+        );
     }
 
     #[test]
