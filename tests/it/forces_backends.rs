@@ -50,7 +50,7 @@ fn stub_case(dir: &Path, alpha_deg: f64) -> forces::History {
         &ForceQuery {
             function_object: None,
             moments: true,
-            until: None,
+            ..Default::default()
         },
     )
     .unwrap()
@@ -209,7 +209,7 @@ fn stub_source_reads_what_materialise_writes() {
         let query = ForceQuery {
             function_object: None,
             moments,
-            until: None,
+            ..Default::default()
         };
         let from_files = forces::read_case(tmp.path(), &query).unwrap();
         let read = source.read(&query).unwrap();

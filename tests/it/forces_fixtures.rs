@@ -69,7 +69,7 @@ fn read(name: &str, moments: bool) -> forces::History {
         &ForceQuery {
             function_object: None,
             moments,
-            until: None,
+            ..Default::default()
         },
     )
     .unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -192,7 +192,7 @@ fn coefficients(name: &str, fo_rel: &str, stem: &str, names: &[&str]) -> forces:
         force: false,
         moment: false,
         coefficients: names.iter().map(|s| s.to_string()).collect(),
-        until: None,
+        ..Default::default()
     };
     stitch::stitch(&Disk, &fixture(name).join(fo_rel), stem, &req).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -297,7 +297,7 @@ fn several_function_objects_need_a_name() {
         &ForceQuery {
             function_object: Some("forces".into()),
             moments: false,
-            until: None,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -307,7 +307,7 @@ fn several_function_objects_need_a_name() {
         &ForceQuery {
             function_object: Some("forceCoeffs".into()),
             moments: false,
-            until: None,
+            ..Default::default()
         },
     )
     .unwrap_err();

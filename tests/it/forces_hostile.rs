@@ -326,3 +326,27 @@ fn a_repeated_final_row_is_taken_once_without_a_warning() {
     let replayed = forces::read_run(case.path(), &SMOKE).unwrap();
     assert_eq!(replayed.values, expected.values);
 }
+
+#[test]
+fn rows_denser_than_the_time_step_are_refused() {
+    let (_tmp, rec) = smoke_copy("dense");
+    let text = std::fs::read_to_string(morph_file(&rec)).unwrap();
+    let header: String = text.lines().take(4).map(|l| format!("{l}\n")).collect();
+    // A million rows would fit before the end time at 1e-8 s apart; the limit is twice the
+    // run's 40 steps, plus 16.
+    let rows: String = (1..=1000).map(|i| row(i as f64 * 1e-8)).collect();
+    std::fs::write(morph_file(&rec), format!("{header}{rows}")).unwrap();
+    let e = replay_error(&rec);
+    assert!(
+        matches!(e, ForceError::TooManyRows { limit: 96, .. }),
+        "{e}"
+    );
+    let m = e.to_string();
+    assert!(
+        m.contains(&format!(
+            "{}:101: more than 96 rows up to the run's end time 0.04 s",
+            morph_file(&rec).display()
+        )),
+        "{m}"
+    );
+}

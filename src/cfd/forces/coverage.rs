@@ -42,10 +42,24 @@ impl RunTimes {
         GAP_STEPS * self.time_step
     }
 
-    /// The query that reads what the run needs: the total force up to its end time.
+    /// Most rows one file of the run may hold: twice its time steps, plus a few (OpenFOAM
+    /// writes a row a time step; a denser file is not this run's, and reading it would take
+    /// memory the spec does not need).
+    pub fn row_limit(&self) -> usize {
+        let steps = self.end() / self.time_step;
+        if steps.is_finite() && steps >= 0.0 {
+            (2.0 * steps.ceil()).min(usize::MAX as f64 / 2.0) as usize + 16
+        } else {
+            usize::MAX
+        }
+    }
+
+    /// The query that reads what the run needs: the total force up to its end time, at most
+    /// [`RunTimes::row_limit`] rows a file.
     pub fn query(&self) -> ForceQuery {
         ForceQuery {
             until: Some(self.end()),
+            row_limit: Some(self.row_limit()),
             ..ForceQuery::default()
         }
     }

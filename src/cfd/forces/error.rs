@@ -127,6 +127,17 @@ pub enum ForceError {
         line: usize,
         limit: usize,
     },
+    /// More rows in one file than the run has time steps (twice over).
+    #[error(
+        "{path}:{line}: more than {limit} rows{}; refused: a run writes one row a time step, so this file is not a force history of this run (or is corrupted)",
+        until.map_or(String::new(), |u| format!(" up to the run's end time {} s", secs(u)))
+    )]
+    TooManyRows {
+        path: PathBuf,
+        line: usize,
+        limit: usize,
+        until: Option<f64>,
+    },
     /// A simulated phase without any row of force history.
     #[error(
         "force history has no row in the {phase} phase ({} to {} s); it holds {held}",

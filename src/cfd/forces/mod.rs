@@ -72,4 +72,7 @@ pub struct ForceQuery {
     /// read up to its first row after it, and rows after it are neither stored nor read.
     /// `None`: every row.
     pub until: Option<f64>,
+    /// Most rows one file may hold up to `until` (the pipeline passes twice the run's time
+    /// steps: OpenFOAM writes a row a step); more is an error. `None`: no limit.
+    pub row_limit: Option<usize>,
 }

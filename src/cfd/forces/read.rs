@@ -56,6 +56,7 @@ pub fn read_output<T: Tree>(
         moment,
         coefficients: vec![],
         until: query.until,
+        row_limit: query.row_limit,
     };
     match family {
         Family::Foundation => {

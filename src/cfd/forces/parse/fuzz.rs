@@ -7,7 +7,7 @@ use super::{Request, parse_reader};
 /// The fuzzing harness (shared by `fuzz/fuzz_targets/parse_force_file.rs` and the stable
 /// stand-in `tests/it/forces_fuzz.rs`): arbitrary bytes must give rows or a typed error, never a
 /// panic, and times strictly increase. The first byte picks the file name (dialect hint), the
-/// request (columns, `until`) and the buffer size, so lines straddle buffer refills; the rest
+/// request (columns, `until`, a row limit) and the buffer size, so lines straddle buffer refills; the rest
 /// is the file.
 #[doc(hidden)]
 pub fn fuzz_one(data: &[u8]) {
@@ -32,6 +32,7 @@ pub fn fuzz_one(data: &[u8]) {
             vec![]
         },
         until: (sel & 0x04 != 0).then_some(0.1),
+        row_limit: (sel & 0x02 != 0).then_some(3),
     };
     let cap = 1 + (sel as usize >> 6) * 37;
     let mut rows = 0usize;
@@ -54,5 +55,6 @@ pub fn fuzz_one(data: &[u8]) {
     );
     if let Ok(s) = r {
         assert_eq!(s.rows, rows);
+        assert!(req.row_limit.is_none_or(|n| rows <= n), "{rows} rows");
     }
 }

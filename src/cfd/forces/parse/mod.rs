@@ -233,6 +233,38 @@ mod tests {
     }
 
     #[test]
+    fn rows_beyond_the_limit_are_refused() {
+        let req = Request {
+            row_limit: Some(1),
+            ..Request::force()
+        };
+        let e = run(V1912, "force.dat", &req).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ForceError::TooManyRows {
+                    line: 6,
+                    limit: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(
+            e.to_string().contains("force.dat:6: more than 1 rows"),
+            "{e}"
+        );
+        // The limit counts rows handed on: a repeated time is not one more.
+        let req = Request {
+            row_limit: Some(2),
+            ..Request::force()
+        };
+        let last = "0.002\t(4 5 6)\t(2 2.5 3)\t(2 2.5 3)\n";
+        let (s, _) = run(&format!("{V1912}{last}"), "force.dat", &req).unwrap();
+        assert_eq!(s.rows, 2);
+    }
+
+    #[test]
     fn header_entries_are_capped() {
         let many: String = (0..1000).map(|i| format!("# k{i} : v\n")).collect();
         let (s, rows) = run(&format!("{many}{V1912}"), "force.dat", &Request::force()).unwrap();

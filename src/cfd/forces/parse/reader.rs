@@ -3,8 +3,9 @@
 //! parsed and handed to the caller's sink.
 //!
 //! What one file may cost is bounded: a line longer than [`LINE_LIMIT`] is an error (it is
-//! never held whole), at most [`META_LIMIT`] `key : value` lines are kept, and reading stops at
-//! the first row after the request's `until`. A row is handed on when the next row's time is
+//! never held whole), at most [`META_LIMIT`] `key : value` lines are kept, reading stops at
+//! the first row after the request's `until`, and a row beyond the request's `row_limit` is an
+//! error. A row is handed on when the next row's time is
 //! known, so a row that repeats the previous time can replace it: the sink sees strictly
 //! increasing times.
 
@@ -76,6 +77,8 @@ struct State<'a, F> {
     differing: Differing,
     /// `until` with its round-off allowance (infinite without one).
     cut: f64,
+    /// The request's row limit (`usize::MAX` without one).
+    row_limit: usize,
     line_no: usize,
     /// Bytes of the lines handed to [`State::line`] so far, and where the last one starts.
     offset: u64,
@@ -143,6 +146,14 @@ impl<F: FnMut(f64, &[f64])> State<'_, F> {
                 line: self.line_no,
                 time: t,
                 previous: self.prev_t,
+            });
+        }
+        if self.summary.rows + usize::from(self.pending) >= self.row_limit {
+            return Err(ForceError::TooManyRows {
+                path: self.path.to_path_buf(),
+                line: self.line_no,
+                limit: self.row_limit,
+                until: self.request.until,
             });
         }
         self.flush();
@@ -268,6 +279,7 @@ impl<'a, F: FnMut(f64, &[f64])> State<'a, F> {
             cut: request
                 .until
                 .map_or(f64::INFINITY, |u| u + 1e-9 * u.abs().max(1.0)),
+            row_limit: request.row_limit.unwrap_or(usize::MAX),
             line_no: 0,
             offset: 0,
             line_start: 0,

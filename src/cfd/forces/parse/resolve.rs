@@ -23,6 +23,8 @@ pub struct Request {
     /// rest of the file are neither stored nor read; a row within a relative 1e-9 above it,
     /// the round-off of a sum such as duration + settle, still counts). `None`: every row.
     pub until: Option<f64>,
+    /// Most rows a file may hand on (up to `until`); one more is an error. `None`: no limit.
+    pub row_limit: Option<usize>,
 }
 
 impl Request {
