@@ -11,11 +11,14 @@
 //!   (ESI `force.dat`/`moment.dat`/`coefficient.dat` in all their layouts, Foundation
 //!   `forces.dat` 2.x–v13 including `movingForces`, `forceCoeffs.dat`), with dialect detection
 //!   from the header.
-//! * [`tree`]: where the files are listed and opened (disk, or memory for the stub).
+//! * [`coverage`]: whether a history covers every simulated phase without a gap.
+//! * [`tree`]: where the files are listed and opened (a directory read without trusting it,
+//!   no link followed; the disk as named; memory for the stub).
 //! * [`stub`] and [`canned`]: the CI aero backends; `materialise` writes their
 //!   `postProcessing/...` into a case directory (until the forces stage reads the sources).
 
 pub mod canned;
+pub mod coverage;
 mod error;
 pub mod parse;
 pub mod read;
@@ -29,9 +32,10 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
+pub use coverage::{PhaseSpan, RunTimes, check_coverage};
 pub use error::ForceError;
 pub use parse::{Dialect, Request};
-pub use read::read_case;
+pub use read::{read_case, read_run};
 pub use source::{ForceSource, OpenFoamCase, Origin, SourcedHistory};
 pub use stitch::{History, Segment};
 
@@ -64,4 +68,11 @@ pub struct ForceQuery {
     pub function_object: Option<String>,
     /// Also read the total moment (about the function object's CofR) as `Mx My Mz`.
     pub moments: bool,
+    /// Last time the run needs, s (the pipeline passes morph duration + settle): each file is
+    /// read up to its first row after it, and rows after it are neither stored nor read.
+    /// `None`: every row.
+    pub until: Option<f64>,
+    /// Most rows one file may hold up to `until` (the pipeline passes twice the run's time
+    /// steps: OpenFOAM writes a row a step); more is an error. `None`: no limit.
+    pub row_limit: Option<usize>,
 }

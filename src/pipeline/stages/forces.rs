@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::cfd::forces::ForceQuery;
+use crate::cfd::forces::RunTimes;
 use crate::cfd::forces::canned::Recording;
 use crate::cfd::forces::source::{ForceSource, OpenFoamCase, Origin};
 use crate::cfd::forces::stub::{Stub, StubConfig};
@@ -26,12 +26,21 @@ pub struct Forces<'a> {
     pub env: Env<'a>,
 }
 
-/// What `forces` read: where the history comes from, and what turns forces into lift and
-/// C_L.
+/// What `forces` read: where the history comes from, the times it must cover, and what
+/// turns forces into lift and C_L.
 #[derive(Serialize)]
 struct Inputs<'a> {
     source: Source<'a>,
+    coverage: Coverage,
     lift: LiftInputs<'a>,
+}
+
+/// The run's times the history must cover.
+#[derive(Serialize)]
+struct Coverage {
+    duration: f64,
+    settle: f64,
+    time_step: f64,
 }
 
 /// The source of the history, by backend (a recording by its content, not its path).
@@ -113,14 +122,33 @@ impl Stage for Forces<'_> {
             schedule: &s.schedule,
             lift_direction: s.lift_direction,
         };
-        inputs_under("cfd", &Inputs { source, lift })
+        let m = &cfd.inputs.morph;
+        let coverage = Coverage {
+            duration: m.duration,
+            settle: m.settle,
+            time_step: cfd.inputs.solver.time_step,
+        };
+        inputs_under(
+            "cfd",
+            &Inputs {
+                source,
+                coverage,
+                lift,
+            },
+        )
     }
     fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
         let cfd = self.env.cfd()?;
-        let sourced = self
-            .source()?
-            .read(&ForceQuery::default())
-            .map_err(failed)?;
+        // Read what the run needs (up to its end time, bounded per file), then check that
+        // every phase is covered without a gap.
+        let m = &cfd.inputs.morph;
+        let run = RunTimes {
+            duration: m.duration,
+            settle: m.settle,
+            time_step: cfd.inputs.solver.time_step,
+        };
+        let sourced = self.source()?.read(&run.query()).map_err(failed)?;
+        run.check(&sourced.history).map_err(failed)?;
         if let Origin::Canned {
             provenance_file,
             provenance,
@@ -153,6 +181,28 @@ impl Stage for Forces<'_> {
     }
 }
 
+/// SHA-256 of a file's bytes, streamed (a large file costs time, not memory).
+fn file_hash(path: &Path) -> Option<String> {
+    use sha2::Digest;
+    let mut hasher = sha2::Sha256::new();
+    let mut f = std::fs::File::open(path).ok()?;
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        let n = std::io::Read::read(&mut f, &mut buf).ok()?;
+        if n == 0 {
+            break;
+        }
+        hasher.update(&buf[..n]);
+    }
+    Some(
+        hasher
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect(),
+    )
+}
+
 /// Content hash of a recording directory (relative file names and their bytes; symbolic
 /// links are not followed), so a changed recording reruns the forces stage whatever path
 /// names it.
@@ -170,8 +220,7 @@ fn content_hash(dir: &Path) -> Option<String> {
             .ok()?
             .to_string_lossy()
             .into_owned();
-        let bytes = std::fs::read(e.path()).ok()?;
-        entries.insert(rel, sha256_hex(&bytes));
+        entries.insert(rel, file_hash(e.path())?);
     }
     if entries.is_empty() {
         return None;
