@@ -319,12 +319,51 @@ impl<'a> Pipeline<'a> {
         }
     }
 
-    /// What the report pages say about the run.
+    /// What the report pages say about the run: name, description, provenance, and
+    /// non-dimensional units for a typical section (its speeds are V/(bω_θ)).
     fn run_info(&self) -> crate::report::pages::RunInfo<'_> {
+        use crate::report::figures::Units;
+        let units = match &self.spec.wing {
+            crate::spec::WingSpec::TypicalSection(t) => Units::Nondimensional {
+                semi_chord_m: t.semi_chord.unwrap_or(1.0),
+                omega_theta_rad_s: t.omega_theta.unwrap_or(1.0),
+            },
+            _ => Units::Si,
+        };
         crate::report::pages::RunInfo {
-            name: &self.spec.name,
             description: self.spec.description.as_deref(),
+            provenance: self.provenance(),
+            units,
+            ..crate::report::pages::RunInfo::new(&self.spec.name)
         }
+    }
+
+    /// Where the results come from: the program, the aerodynamics backend, the OpenFOAM
+    /// installation and, for a replayed recording, what its provenance file says.
+    fn provenance(&self) -> Vec<(String, String)> {
+        let program = format!("pipeline {}", env!("CARGO_PKG_VERSION"));
+        let mut rows = vec![("program".to_string(), program)];
+        let backend = match self.backend {
+            None => "strip theory only (no CFD)".to_string(),
+            Some(b) => serde_json::to_value(b)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default(),
+        };
+        rows.push(("aerodynamics backend".into(), backend));
+        if let Some(i) = &self.foam {
+            rows.push(("OpenFOAM".into(), i.version.tag()));
+        }
+        if self.backend == Some(AeroBackend::Canned)
+            && let Ok((p, file)) = forces::canned::provenance(&self.recording())
+        {
+            rows.push(("recording".into(), file.display().to_string()));
+            rows.push(("recorded with".into(), p.openfoam_version));
+            rows.push(("recorded mesh".into(), p.mesh));
+            rows.push(("recorded by".into(), p.command));
+            rows.push(("recorded on".into(), p.date));
+        }
+        rows
     }
 
     // ---- analytical stages ------------------------------------------------------------
@@ -346,7 +385,7 @@ impl<'a> Pipeline<'a> {
         let dir = self.results_dir();
         let summary: Vec<crate::results::SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
         let vg: Vec<crate::results::VgRow> = read_csv(&dir.join("vg.csv"))?;
-        let path = crate::report::pages::analytical::write(&dir, self.run_info(), &summary, &vg)
+        let path = crate::report::pages::analytical::write(&dir, &self.run_info(), &summary, &vg)
             .map_err(failed)?;
         Ok(json!({ "files": self.files(&[&path]) }))
     }
@@ -629,7 +668,7 @@ impl<'a> Pipeline<'a> {
             read_csv(&dir.join("flutter_vs_time.csv"))?;
         let path = crate::report::pages::cfd::write(
             &dir,
-            self.run_info(),
+            &self.run_info(),
             self.cfd().morph.duration,
             &forces,
             &flutter,

@@ -1,5 +1,7 @@
-//! `report.html`: one self-contained page with the summary tables and the figures inlined as
-//! SVG (no scripts, no external resources), plus links to the SVG/PNG files written next to it.
+//! `report.html`: one self-contained page (no scripts, no external resources): the provenance
+//! of the results at the top, the figures inlined as SVG with links to the SVG/PNG files
+//! written next to it, then the tables, long ones folded in a `<details>` element whose summary
+//! says how many rows they have and which CSV file holds them all.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -8,6 +10,9 @@ use serde::Serialize;
 
 use super::ReportError;
 use super::figures::Rendered;
+
+/// Tables with more body rows than this are folded (a `<details>` element).
+pub const FOLD_ROWS: usize = 12;
 
 /// A table: header row plus body rows of already-formatted cells.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -18,6 +23,8 @@ pub struct Table {
     pub headers: Vec<String>,
     /// Body rows; a row shorter than the header is padded with empty cells.
     pub rows: Vec<Vec<String>>,
+    /// The file next to report.html with the full data (linked), e.g. `flutter_summary.csv`.
+    pub source: Option<String>,
 }
 
 impl Table {
@@ -33,6 +40,7 @@ impl Table {
                 .into_iter()
                 .map(|(k, v)| vec![k.into(), v.into()])
                 .collect(),
+            source: None,
         }
     }
 }
@@ -74,9 +82,12 @@ impl ReportFigure {
 pub struct ReportPage {
     /// Page title (also the `<title>`).
     pub title: String,
-    /// Paragraphs under the title (conditions, provenance), plain text.
+    /// Paragraphs under the title (description, conditions), plain text.
     pub notes: Vec<String>,
-    /// Summary tables, shown before the figures.
+    /// Where the results come from: (what, value) rows shown at the top of the page (backend,
+    /// versions, mesh, command, date, …); nothing is shown when empty.
+    pub provenance: Vec<(String, String)>,
+    /// Tables, shown after the figures.
     pub tables: Vec<Table>,
     /// Figures, in order.
     pub figures: Vec<ReportFigure>,
@@ -120,9 +131,11 @@ td.num{text-align:right;font-variant-numeric:tabular-nums}\
 tbody tr:nth-child(even){background:#fafafa}\
 figure{margin:1em 0 2em 0}figure svg{width:100%;height:auto;max-width:1000px;display:block}\
 figcaption{font-size:.95em;color:#333;margin-top:.4em}\
-.files{font-size:.85em;color:#555}nav li{margin:.1em 0}";
+.files{font-size:.85em;color:#555}nav li{margin:.1em 0}\
+table.provenance{font-size:.9em}table.provenance th{text-align:left;font-weight:normal;color:#333}\
+details{margin:1em 0}summary{cursor:pointer;font-weight:bold}";
 
-/// Render the page to HTML text.
+/// Render the page to HTML text: title, notes, provenance, figure list, figures, tables.
 pub fn render_html(page: &ReportPage) -> String {
     let mut h = String::new();
     // `write!` into a String cannot fail; the results are ignored on purpose.
@@ -137,6 +150,7 @@ pub fn render_html(page: &ReportPage) -> String {
     for p in &page.notes {
         let _ = writeln!(h, "<p>{}</p>", text(p));
     }
+    render_provenance(&mut h, &page.provenance);
     if page.figures.len() > 1 {
         h.push_str("<nav><ul>\n");
         for (i, f) in page.figures.iter().enumerate() {
@@ -150,44 +164,97 @@ pub fn render_html(page: &ReportPage) -> String {
         }
         h.push_str("</ul></nav>\n");
     }
+    for (i, f) in page.figures.iter().enumerate() {
+        render_figure(&mut h, i, f);
+    }
+    if !page.tables.is_empty() {
+        h.push_str("<h2 id=\"tables\">Tables</h2>\n");
+    }
     for t in &page.tables {
         render_table(&mut h, t);
-    }
-    for (i, f) in page.figures.iter().enumerate() {
-        let _ = writeln!(
-            h,
-            "<h2 id=\"{}\">Figure {}: {}</h2>\n<figure>",
-            figure_id(i),
-            i + 1,
-            text(&f.title)
-        );
-        match svg_element(&f.svg) {
-            Some(svg) => {
-                h.push_str(svg);
-                h.push('\n');
-            }
-            None => h.push_str("<p><em>(figure not available inline)</em></p>\n"),
-        }
-        let _ = writeln!(h, "<figcaption>{}</figcaption>", text(&f.caption));
-        if !f.files.is_empty() {
-            let links: Vec<String> = f
-                .files
-                .iter()
-                .map(|n| format!("<a href=\"{}\">{}</a>", attribute(n), text(n)))
-                .collect();
-            let _ = writeln!(h, "<div class=\"files\">files: {}</div>", links.join(" · "));
-        }
-        h.push_str("</figure>\n");
     }
     h.push_str("</body>\n</html>\n");
     h
 }
 
-fn render_table(h: &mut String, t: &Table) {
-    h.push_str("<table>\n");
-    if let Some(c) = &t.caption {
-        let _ = writeln!(h, "<caption>{}</caption>", text(c));
+/// The provenance block: a two-column table of (what, value) rows.
+fn render_provenance(h: &mut String, rows: &[(String, String)]) {
+    if rows.is_empty() {
+        return;
     }
+    h.push_str("<table class=\"provenance\">\n<caption>Provenance</caption>\n<tbody>\n");
+    for (k, v) in rows {
+        let _ = writeln!(h, "<tr><th scope=\"row\">{}</th><td>{}</td></tr>", text(k), text(v));
+    }
+    h.push_str("</tbody>\n</table>\n");
+}
+
+/// Figure `i`: its heading, the inlined SVG, the caption and the links to its files.
+fn render_figure(h: &mut String, i: usize, f: &ReportFigure) {
+    let _ = writeln!(
+        h,
+        "<h2 id=\"{}\">Figure {}: {}</h2>\n<figure>",
+        figure_id(i),
+        i + 1,
+        text(&f.title)
+    );
+    match svg_element(&f.svg) {
+        Some(svg) => {
+            h.push_str(svg);
+            h.push('\n');
+        }
+        None => h.push_str("<p><em>(figure not available inline)</em></p>\n"),
+    }
+    let _ = writeln!(h, "<figcaption>{}</figcaption>", text(&f.caption));
+    if !f.files.is_empty() {
+        let links: Vec<String> = f.files.iter().map(|n| link(n)).collect();
+        let _ = writeln!(h, "<div class=\"files\">files: {}</div>", links.join(" · "));
+    }
+    h.push_str("</figure>\n");
+}
+
+/// A link to a file next to report.html, named by the file.
+fn link(file: &str) -> String {
+    format!("<a href=\"{}\">{}</a>", attribute(file), text(file))
+}
+
+/// A table; with more than [`FOLD_ROWS`] rows folded in a `<details>` element whose summary
+/// names it, counts its rows and links its source file.
+fn render_table(h: &mut String, t: &Table) {
+    let source = t
+        .source
+        .as_deref()
+        .map(|s| format!(" (full table: {})", link(s)))
+        .unwrap_or_default();
+    let caption = t.caption.as_deref().map(text).unwrap_or_default();
+    let folded = t.rows.len() > FOLD_ROWS;
+    if folded {
+        let name = if caption.is_empty() {
+            "Table".into()
+        } else {
+            caption.clone()
+        };
+        let _ = writeln!(
+            h,
+            "<details>\n<summary>{name}: {} rows{source}</summary>",
+            t.rows.len()
+        );
+        h.push_str("<table>\n");
+    } else {
+        h.push_str("<table>\n");
+        if !caption.is_empty() || !source.is_empty() {
+            let _ = writeln!(h, "<caption>{caption}{source}</caption>");
+        }
+    }
+    render_rows(h, t);
+    h.push_str("</table>\n");
+    if folded {
+        h.push_str("</details>\n");
+    }
+}
+
+/// The header and body rows of a table, padded to its widest row.
+fn render_rows(h: &mut String, t: &Table) {
     let width = t
         .rows
         .iter()
@@ -217,7 +284,7 @@ fn render_table(h: &mut String, t: &Table) {
         }
         h.push_str("</tr>\n");
     }
-    h.push_str("</tbody>\n</table>\n");
+    h.push_str("</tbody>\n");
 }
 
 /// The page's file name in the results directory.

@@ -1,7 +1,14 @@
-//! report.html from rendered figures: self-contained, escaped, figures inlined in order.
+//! report.html from rendered figures: self-contained, escaped, provenance at the top, figures
+//! in order before the tables, long tables folded; the analytical page of a sweep and of a
+//! typical section (non-dimensional: no "m/s", no span).
 
-use pipeline::report::figures::{FlutterTimePlot, LiftPlot, Series, render};
-use pipeline::report::html::{ReportFigure, ReportPage, Table, render_html, write_html};
+use super::plot_check::decode;
+use pipeline::report::figures::{FlutterTimePlot, LiftPlot, Series, Units, render};
+use pipeline::report::html::{
+    FOLD_ROWS, ReportFigure, ReportPage, Table, render_html, write_html,
+};
+use pipeline::report::pages::{RunInfo, analytical};
+use pipeline::results::{SummaryRow, VgRow};
 
 fn page() -> (ReportPage, tempfile::TempDir) {
     let dir = tempfile::tempdir().unwrap();
@@ -25,23 +32,37 @@ fn page() -> (ReportPage, tempfile::TempDir) {
     })
     .unwrap();
     lift.write(dir.path(), "lift").unwrap();
+    let long = Table {
+        caption: Some("Flutter against time".into()),
+        headers: vec!["t (s)".into(), "V_F (m/s)".into()],
+        rows: (0..=FOLD_ROWS)
+            .map(|i| vec![format!("{:.1}", 0.1 * i as f64), "30.0".into()])
+            .collect(),
+        source: Some("flutter_vs_time.csv".into()),
+    };
     let page = ReportPage {
         title: "Span extension 1.5 → 2.0 m <smoke>".into(),
         notes: vec!["Conditions: V = 10 m/s & α = 4°.".into()],
+        provenance: vec![
+            ("backend".into(), "canned".into()),
+            ("OpenFOAM".into(), "v1912 <ESI>".into()),
+            ("date".into(), "2026-12-14".into()),
+        ],
         tables: vec![
             Table::key_value(
                 "Summary",
                 [
                     ("flutter speed at start, CFD (m/s)", "36.0"),
                     ("flutter speed after settling, CFD (m/s)", "22.0"),
-                    ("backend", "canned"),
                 ],
             ),
             Table {
                 caption: None,
                 headers: vec!["t (s)".into(), "phase".into(), "V_F (m/s)".into()],
                 rows: vec![vec!["0.8".into(), "morph".into()]],
+                source: None,
             },
+            long,
         ],
         figures: vec![
             ReportFigure::from_rendered(
@@ -94,15 +115,130 @@ fn page_is_self_contained_and_escaped() {
     let path = dir.path().join("report.html");
     write_html(&path, &page).unwrap();
     assert_eq!(std::fs::read_to_string(&path).unwrap(), html);
-    for f in [
-        "lift.svg",
-        "lift.png",
-        "flutter_vs_time.svg",
-        "flutter_vs_time.png",
-    ] {
-        assert!(dir.path().join(f).is_file(), "{f} missing");
+    for f in ["lift", "flutter_vs_time"] {
+        assert!(dir.path().join(format!("{f}.svg")).is_file(), "{f}.svg missing");
+        // The written PNG decodes and says 300 dpi.
+        let png = std::fs::read(dir.path().join(format!("{f}.png"))).unwrap();
+        assert_eq!(decode(&png).w, 1800);
     }
     if let Ok(d) = std::env::var("PLOT_PREVIEW_DIR") {
         write_html(&std::path::Path::new(&d).join("report.html"), &page).unwrap();
+    }
+}
+
+#[test]
+fn provenance_first_figures_then_tables_long_ones_folded() {
+    let (page, _dir) = page();
+    let html = render_html(&page);
+    let provenance = html.find("<caption>Provenance</caption>").unwrap();
+    let first_figure = html.find("<h2 id=\"fig-1\">").unwrap();
+    let tables = html.find("<h2 id=\"tables\">Tables</h2>").unwrap();
+    assert!(provenance < first_figure && first_figure < tables);
+    assert!(html.contains("<tr><th scope=\"row\">OpenFOAM</th><td>v1912 &lt;ESI&gt;</td></tr>"));
+    // The short tables are open; the long one is folded, its summary counting its rows and
+    // linking the CSV with all of them.
+    assert!(html.contains("<caption>Summary</caption>"));
+    assert_eq!(html.matches("<details>").count(), 1);
+    let summary = format!(
+        "<summary>Flutter against time: {} rows (full table: \
+         <a href=\"flutter_vs_time.csv\">flutter_vs_time.csv</a>)</summary>",
+        FOLD_ROWS + 1
+    );
+    assert!(html.contains(&summary), "{html}");
+    assert!(html.find("<details>").unwrap() > tables);
+}
+
+/// A state of a variant: flutter at 27/(1 + p) m/s, 1.2 Hz.
+fn state(variant: &str, p: f64, span_m: f64) -> SummaryRow {
+    SummaryRow {
+        variant: variant.into(),
+        p,
+        span_m,
+        flutter_speed_m_s: Some(27.0 / (1.0 + p)),
+        flutter_frequency_hz: Some(1.2),
+        flutter_frequency_rad_s: Some(1.2 * std::f64::consts::TAU),
+        flutter_k: Some(0.1),
+        divergence_speed_m_s: Some(40.0),
+        critical_mode: Some(1),
+        change_from_baseline_pct: Some(0.0),
+        unconverged_points: 0,
+    }
+}
+
+/// Two modes over 20 speeds; mode 1 loses damping with speed.
+fn curves(variant: &str, p: f64, top_speed: f64) -> Vec<VgRow> {
+    (0..2)
+        .flat_map(|mode| {
+            (1..=20).map(move |i| {
+                let v = top_speed * f64::from(i) / 20.0;
+                let damping = if mode == 0 { 0.01 * f64::from(i) } else { 0.05 - 0.004 * f64::from(i) };
+                let frequency_hz = 0.2 * (mode as f64 + 1.0);
+                VgRow {
+                    variant: variant.into(),
+                    p,
+                    mode,
+                    speed_m_s: v,
+                    damping,
+                    frequency_rad_s: std::f64::consts::TAU * frequency_hz,
+                    frequency_hz,
+                    k: 0.1,
+                    converged: true,
+                }
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn a_sweep_page_folds_its_summary_after_the_figures() {
+    let ps: Vec<f64> = (0..=FOLD_ROWS).map(|i| i as f64 / 20.0).collect();
+    let summary: Vec<SummaryRow> = ps.iter().map(|&p| state("qs", p, 13.5 * (1.0 + p))).collect();
+    let vg: Vec<VgRow> = ps.iter().flat_map(|&p| curves("qs", p, 40.0)).collect();
+    let dir = tempfile::tempdir().unwrap();
+    let run = RunInfo {
+        provenance: vec![("program".into(), "pipeline test".into())],
+        ..RunInfo::new("sweep")
+    };
+    let html = std::fs::read_to_string(analytical::write(dir.path(), &run, &summary, &vg).unwrap())
+        .unwrap();
+    assert!(html.contains("<th scope=\"row\">program</th><td>pipeline test</td>"));
+    let summary_at = html.find("<summary>Flutter summary: 13 rows (full table: ").unwrap();
+    assert!(html.find("<h2 id=\"fig-3\">").unwrap() < summary_at);
+    // The V-g figures show g and Hz by default; the sweep's titles name the extension.
+    assert!(html.contains("damping g = 2ζ") && html.contains("frequency f (Hz)"));
+    assert!(html.contains("qs: p = 60 %, semi-span 21.600 m"));
+}
+
+#[test]
+fn a_typical_section_page_is_nondimensional() {
+    // Hodges & Pierce: b = 1 m, ω_θ = 1 rad/s, speeds up to 3.2 bω_θ.
+    let mut s = state("theodorsen_jones", 0.0, 1.0);
+    s.flutter_speed_m_s = Some(2.170);
+    s.flutter_frequency_hz = Some(0.6443 / std::f64::consts::TAU);
+    s.divergence_speed_m_s = Some(8f64.sqrt());
+    let vg = curves("theodorsen_jones", 0.0, 3.2);
+    let dir = tempfile::tempdir().unwrap();
+    let run = RunInfo {
+        units: Units::Nondimensional {
+            semi_chord_m: 1.0,
+            omega_theta_rad_s: 1.0,
+        },
+        ..RunInfo::new("hodges_pierce")
+    };
+    let html = std::fs::read_to_string(analytical::write(dir.path(), &run, &[s], &vg).unwrap())
+        .unwrap();
+    for wrong in ["m/s", "semi-span", "span m", "Hz"] {
+        assert!(!html.contains(wrong), "a typical-section page says {wrong:?}");
+    }
+    for right in [
+        "<th>V_F/(bω_θ)</th>",
+        "<th>ω_F/ω_θ</th>",
+        "<td class=\"num\">2.170</td>",
+        "<td class=\"num\">0.644</td>",
+        "<td class=\"num\">2.828</td>",
+        "reduced speed V/(bω_θ)",
+        "V_F/(bω_θ) = 2.170",
+    ] {
+        assert!(html.contains(right), "page lacks {right:?}");
     }
 }

@@ -6,6 +6,7 @@ use plotters::prelude::*;
 
 use super::chart::Xy;
 use super::palette::{GRID_BOLD, GRID_LIGHT};
+use super::print::{line, pt, size};
 use super::text::font;
 
 /// Axis range covering `values` with `pad` (fraction of the span) on each side; optionally
@@ -53,10 +54,12 @@ pub(super) fn mesh<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
-        .label_style(font(15))
-        .axis_desc_style(font(17))
-        .bold_line_style(GRID_BOLD)
-        .light_line_style(GRID_LIGHT)
+        .label_style(font(size::TICK))
+        .axis_desc_style(font(size::AXIS))
+        .axis_style(BLACK.stroke_width(pt(line::GRID)))
+        .set_all_tick_mark_size(pt(2.5))
+        .bold_line_style(GRID_BOLD.stroke_width(pt(line::GRID)))
+        .light_line_style(GRID_LIGHT.stroke_width(pt(line::GRID)))
         .max_light_lines(4)
         .x_labels(10)
         .y_labels(8)

@@ -9,10 +9,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::Serialize;
 
 use super::axes::{mesh, padded_range};
-use super::chart::{Xy, build, draw_series_lines, draw_vline};
+use super::chart::{Marks, Xy, build, draw_series_lines, draw_vline};
 use super::error::draw_error;
 use super::legend::{Key, frame, series_keys};
-use super::palette::{MARK, MORPH_BAND, colour};
+use super::palette::{MARK, MORPH_BAND};
+use super::print::{inches, size};
 use super::series::{finite_xs, finite_ys, has_finite};
 use super::text::font;
 use super::{Figure, PlotError, Series};
@@ -32,7 +33,7 @@ impl Figure for FlutterTimePlot {
     const NAME: &'static str = "flutter-speed-vs-time plot";
 
     fn size(&self) -> (u32, u32) {
-        (1000, 620)
+        inches(6.0, 3.75)
     }
 
     fn validate(&self) -> Result<(), PlotError> {
@@ -66,9 +67,13 @@ impl Figure for FlutterTimePlot {
         let yr = padded_range(finite_ys(&self.series), 0.12, None).unwrap_or(0.0..1.0);
         let mut chart = build(&body, "", xr.clone(), yr.clone()).map_err(e)?;
         self.draw_phases(&mut chart, &xr, &yr).map_err(e)?;
-        let dots = self.series.iter().all(|s| s.points.len() <= 60);
+        let marks = if self.series.iter().all(|s| s.points.len() <= 60) {
+            Marks::Every
+        } else {
+            Marks::Few
+        };
         for (i, s) in self.series.iter().enumerate() {
-            draw_series_lines(&mut chart, s, colour(i), dots).map_err(e)?;
+            draw_series_lines(&mut chart, s, i, marks).map_err(e)?;
         }
         Ok(())
     }
@@ -92,7 +97,7 @@ impl FlutterTimePlot {
         draw_vline(chart, self.morph_end_s, yr, MARK)?;
         // Phase names centred over each phase, just under the top of the plot.
         let top = yr.end - 0.02 * (yr.end - yr.start);
-        let phase_font = font(17).color(&MARK);
+        let phase_font = font(size::CAPTION).color(&MARK);
         for (lo, hi, text) in [(xr.start, band_end, "morph"), (band_end, xr.end, "settle")] {
             if hi - lo < 0.06 * (xr.end - xr.start) {
                 continue;

@@ -6,7 +6,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::Series;
-use super::palette::colour;
+use super::marker::{Marker, draw_marker, look, marker_radius};
+use super::print::{line, pt, pt_i, size};
 use super::text::font;
 
 /// What a legend entry shows.
@@ -14,22 +15,42 @@ use super::text::font;
 pub(super) enum Key {
     /// A solid line (a series).
     Line(RGBColor),
+    /// A solid line with a marker on it (a curve with markers).
+    LineMarker(RGBColor, Marker),
+    /// A marker alone.
+    Marker(RGBColor, Marker),
     /// A dashed line (a marker line).
     Dashed(RGBColor),
     /// A cross (unconverged points).
     Cross(RGBColor),
-    /// A ring (the flutter crossing).
+    /// A ring (a flutter onset).
     Ring(RGBColor),
+    /// A square ring (a re-stabilisation).
+    SquareRing(RGBColor),
+    /// No sample: the label alone (a heading).
+    Text,
 }
 
 /// Width of an entry's sample, px.
-const LEGEND_SAMPLE: i32 = 28;
+fn sample() -> i32 {
+    pt_i(12.0)
+}
+/// Gap between a sample and its label, px.
+fn sample_gap() -> i32 {
+    pt_i(2.5)
+}
 /// Gap between entries of a row, px.
-const LEGEND_GAP: i32 = 22;
+fn entry_gap() -> i32 {
+    pt_i(9.0)
+}
 /// Height of a legend row, px.
-const LEGEND_ROW: u32 = 28;
+fn row_height() -> u32 {
+    pt(12.5)
+}
 /// Height of the title strip, px.
-const TITLE_STRIP: u32 = 44;
+fn title_strip() -> u32 {
+    pt(19.0)
+}
 
 /// Title strip + legend strip at the top; returns the remaining area.
 pub(super) fn frame<DB: DrawingBackend>(
@@ -37,41 +58,53 @@ pub(super) fn frame<DB: DrawingBackend>(
     title: &str,
     legend: &[(String, Key)],
 ) -> Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
-    let (top, rest) = root.split_vertically(TITLE_STRIP);
+    let (top, rest) = root.split_vertically(title_strip());
     top.draw(&Text::new(
         title.to_string(),
-        ((top.dim_in_pixel().0 / 2) as i32, 24),
-        font(24).pos(Pos::new(HPos::Center, VPos::Center)),
+        ((top.dim_in_pixel().0 / 2) as i32, (title_strip() / 2) as i32),
+        font(size::TITLE).pos(Pos::new(HPos::Center, VPos::Center)),
     ))?;
     if legend.is_empty() {
         return Ok(rest);
     }
-    let width = rest.dim_in_pixel().0 as i32 - 16;
-    let rows = legend_rows(&legend_widths(&rest, legend), width).len() as u32;
-    let (leg, body) = rest.split_vertically(LEGEND_ROW * rows + 6);
+    let (leg, body) = rest.split_vertically(legend_height(&rest, legend));
     draw_legend(&leg, legend)?;
     Ok(body)
 }
 
-/// One solid-line entry per series, in the palette's order.
+/// Height of the legend rows `entries` wrap into on `area`, px.
+pub(super) fn legend_height<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Key)],
+) -> u32 {
+    let width = area.dim_in_pixel().0 as i32 - 2 * pt_i(3.0);
+    let rows = legend_rows(&legend_widths(area, entries), width).len() as u32;
+    row_height() * rows + pt(2.0)
+}
+
+/// One line-and-marker entry per series, in the palette's order.
 pub(super) fn series_keys(series: &[Series]) -> Vec<(String, Key)> {
     series
         .iter()
         .enumerate()
-        .map(|(i, s)| (s.label.clone(), Key::Line(colour(i))))
+        .map(|(i, s)| {
+            let (c, m) = look(i);
+            (s.label.clone(), Key::LineMarker(c, m))
+        })
         .collect()
 }
 
-/// Greedy line breaking of legend entries of the given pixel widths into rows of at most `max`.
-fn legend_rows(widths: &[i32], max: i32) -> Vec<Vec<usize>> {
+/// Greedy line breaking of legend entries (label widths and whether each has a sample, px)
+/// into rows of at most `max`.
+fn legend_rows(widths: &[(i32, bool)], max: i32) -> Vec<Vec<usize>> {
     let mut rows: Vec<Vec<usize>> = Vec::new();
     let mut used = 0;
     for (i, &w) in widths.iter().enumerate() {
-        let need = LEGEND_SAMPLE + 6 + w;
+        let need = entry_width(w);
         match rows.last_mut() {
-            Some(row) if used + LEGEND_GAP + need <= max => {
+            Some(row) if used + entry_gap() + need <= max => {
                 row.push(i);
-                used += LEGEND_GAP + need;
+                used += entry_gap() + need;
             }
             _ => {
                 rows.push(vec![i]);
@@ -82,45 +115,61 @@ fn legend_rows(widths: &[i32], max: i32) -> Vec<Vec<usize>> {
     rows
 }
 
-/// Pixel width of each entry's label.
+/// Width of an entry: its sample (if any) and its label, px.
+fn entry_width((label, has_sample): (i32, bool)) -> i32 {
+    if has_sample {
+        sample() + sample_gap() + label
+    } else {
+        label
+    }
+}
+
+/// Pixel width of each entry's label and whether it has a sample.
 fn legend_widths<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(String, Key)],
-) -> Vec<i32> {
-    let style = font(16);
+) -> Vec<(i32, bool)> {
+    let style = font(size::LEGEND);
     entries
         .iter()
-        .map(|(l, _)| {
-            area.estimate_text_size(l, &style)
+        .map(|(l, k)| {
+            let w = area
+                .estimate_text_size(l, &style)
                 .map(|(w, _)| w as i32)
-                .unwrap_or(9 * l.chars().count() as i32)
+                .unwrap_or(pt_i(5.0) * l.chars().count() as i32);
+            (w, !matches!(k, Key::Text))
         })
         .collect()
 }
 
 /// Draw legend entries in centred rows.
-fn draw_legend<DB: DrawingBackend>(
+pub(super) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(String, Key)],
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let style = font(16);
+    let style = font(size::LEGEND);
     let widths = legend_widths(area, entries);
     let (w, _) = area.dim_in_pixel();
-    let sample = LEGEND_SAMPLE;
-    for (r, row) in legend_rows(&widths, w as i32 - 16).iter().enumerate() {
-        let total: i32 = row.iter().map(|&i| sample + 6 + widths[i]).sum::<i32>()
-            + LEGEND_GAP * (row.len() as i32 - 1);
-        let mut x = ((w as i32 - total) / 2).max(4);
-        let y = (LEGEND_ROW * r as u32 + LEGEND_ROW / 2) as i32;
+    let rows = legend_rows(&widths, w as i32 - 2 * pt_i(3.0));
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 = row.iter().map(|&i| entry_width(widths[i])).sum::<i32>()
+            + entry_gap() * (row.len() as i32 - 1);
+        let mut x = ((w as i32 - total) / 2).max(pt_i(1.0));
+        let y = (row_height() * r as u32 + row_height() / 2) as i32;
         for &i in row {
             let (label, key) = &entries[i];
-            draw_key(area, *key, x, y)?;
+            let text_x = if widths[i].1 {
+                draw_key(area, *key, x, y)?;
+                x + sample() + sample_gap()
+            } else {
+                x
+            };
             area.draw(&Text::new(
                 label.clone(),
-                (x + sample + 6, y),
+                (text_x, y),
                 style.pos(Pos::new(HPos::Left, VPos::Center)),
             ))?;
-            x += sample + 6 + widths[i] + LEGEND_GAP;
+            x += entry_width(widths[i]) + entry_gap();
         }
     }
     Ok(())
@@ -133,25 +182,39 @@ fn draw_key<DB: DrawingBackend>(
     x: i32,
     y: i32,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let sample = LEGEND_SAMPLE;
+    let (s, mid) = (sample(), x + sample() / 2);
+    let series = |c: RGBColor| {
+        PathElement::new(vec![(x, y), (x + s, y)], c.stroke_width(pt(line::SERIES)))
+    };
+    let mark = pt(line::MARK);
     match key {
-        Key::Line(c) => area.draw(&PathElement::new(
-            vec![(x, y), (x + sample, y)],
-            c.stroke_width(3),
-        )),
+        Key::Line(c) => area.draw(&series(c)),
+        Key::LineMarker(c, m) => {
+            area.draw(&series(c))?;
+            draw_marker(area, m, (mid, y), c, marker_radius())
+        }
+        Key::Marker(c, m) => draw_marker(area, m, (mid, y), c, marker_radius()),
         Key::Dashed(c) => {
+            let (dash, step) = (s / 5, s * 2 / 5);
             for k in 0..3 {
-                let x0 = x + k * 11;
-                area.draw(&PathElement::new(
-                    vec![(x0, y), (x0 + 6, y)],
-                    c.stroke_width(2),
-                ))?;
+                let x0 = x + k * step;
+                area.draw(&PathElement::new(vec![(x0, y), (x0 + dash + 2, y)], c.stroke_width(mark)))?;
             }
             Ok(())
         }
-        Key::Cross(c) => area.draw(&Cross::new((x + sample / 2, y), 5, c.stroke_width(2))),
-        Key::Ring(c) => area.draw(&Circle::new((x + sample / 2, y), 7, c.stroke_width(2))),
+        Key::Cross(c) => area.draw(&Cross::new((mid, y), pt_i(2.2), c.stroke_width(mark))),
+        Key::Ring(c) => area.draw(&Circle::new((mid, y), ring_radius(), c.stroke_width(mark))),
+        Key::SquareRing(c) => {
+            let r = ring_radius();
+            area.draw(&Rectangle::new([(mid - r, y - r), (mid + r, y + r)], c.stroke_width(mark)))
+        }
+        Key::Text => Ok(()),
     }
+}
+
+/// Radius of the rings that mark crossings, px.
+pub(super) fn ring_radius() -> i32 {
+    pt_i(4.2)
 }
 
 #[cfg(test)]
@@ -160,11 +223,15 @@ mod tests {
 
     #[test]
     fn legend_wraps_when_too_wide() {
-        // Each entry needs 28 + 6 + 100 = 134 px; two fit in 300 px (134 + 22 + 134 = 290).
-        assert_eq!(
-            legend_rows(&[100, 100, 100], 300),
-            vec![vec![0, 1], vec![2]]
-        );
-        assert_eq!(legend_rows(&[100], 50), vec![vec![0]]);
+        // Each entry needs sample + gap + 100 px; two fit side by side with a gap between them.
+        let need = entry_width((100, true));
+        assert_eq!(need, sample() + sample_gap() + 100);
+        let max = 2 * need + entry_gap();
+        let w = [(100, true); 3];
+        assert_eq!(legend_rows(&w, max), vec![vec![0, 1], vec![2]]);
+        assert_eq!(legend_rows(&w, max - 1), vec![vec![0], vec![1], vec![2]]);
+        assert_eq!(legend_rows(&[(100, true)], 50), vec![vec![0]]);
+        // A heading without a sample is only as wide as its text.
+        assert_eq!(entry_width((100, false)), 100);
     }
 }

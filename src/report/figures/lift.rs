@@ -5,10 +5,11 @@ use plotters::prelude::*;
 use serde::Serialize;
 
 use super::axes::{mesh, padded_range};
-use super::chart::{build, draw_no_data, draw_series_lines};
+use super::chart::{Marks, build, draw_no_data, draw_series_lines};
 use super::error::draw_error;
 use super::legend::{Key, frame};
 use super::palette::colour;
+use super::print::inches;
 use super::series::{finite_xs, finite_ys, has_finite};
 use super::{Figure, PlotError, Series};
 
@@ -40,7 +41,7 @@ impl Figure for LiftPlot {
     const NAME: &'static str = "lift plot";
 
     fn size(&self) -> (u32, u32) {
-        (1200, 580)
+        inches(6.0, 3.0)
     }
 
     fn validate(&self) -> Result<(), PlotError> {
@@ -57,10 +58,10 @@ impl Figure for LiftPlot {
         let e = |e| draw_error(Self::NAME, e);
         // One legend for both panels.
         let labels = self.labels();
-        let colour_of = |l: &str| colour(labels.iter().position(|x| x == l).unwrap_or(0));
+        let index_of = |l: &str| labels.iter().position(|x| x == l).unwrap_or(0);
         let keys: Vec<(String, Key)> = labels
             .iter()
-            .map(|l| (l.clone(), Key::Line(colour_of(l))))
+            .map(|l| (l.clone(), Key::Line(colour(index_of(l)))))
             .collect();
         let body = frame(root, &self.title, &keys).map_err(e)?;
         // Same lift axis on both panels so the jump across the morph end reads directly.
@@ -89,9 +90,14 @@ impl Figure for LiftPlot {
             let xr = padded_range(finite_xs(series), 0.02, None).unwrap_or(0.0..1.0);
             let mut chart = build(area, caption, xr, yr.clone()).map_err(e)?;
             mesh(&mut chart, x_desc, "lift (N)").map_err(e)?;
-            let dots = series.iter().all(|s| s.points.len() <= 40);
+            // Raw force histories are lines; a few sampled points get their markers.
+            let marks = if series.iter().all(|s| s.points.len() <= 40) {
+                Marks::Every
+            } else {
+                Marks::Isolated
+            };
             for s in series.iter() {
-                draw_series_lines(&mut chart, s, colour_of(&s.label), dots).map_err(e)?;
+                draw_series_lines(&mut chart, s, index_of(&s.label), marks).map_err(e)?;
             }
         }
         Ok(())

@@ -1,8 +1,9 @@
 //! Plots of the flutter results, rendered to SVG text and PNG bytes without system fonts.
 //!
 //! The figures follow the seed paper (Murugan et al. 2014), one file each:
-//! - [`VgPlot`] (`vg.rs`): damping ζ and frequency against airspeed for one morph state
-//!   (Fig 4a);
+//! - [`VgPlot`] (`vg/`): damping and frequency against airspeed for one morph state (Fig 4a),
+//!   with a colour and a marker per mode, the frequency axis zoomed to the modes that matter,
+//!   real roots in a strip of their own and every damping crossing annotated;
 //! - [`SpanSweepPlot`] (`span_sweep.rs`): flutter-speed change and flutter speed against span
 //!   extension (Fig 4b);
 //! - [`LiftPlot`] (`lift.rs`): lift against span during the morph and against time after it
@@ -11,16 +12,21 @@
 //!   slopes (Fig 7).
 //!
 //! The shared machinery: the [`Figure`] trait and rendering to SVG and PNG (`render.rs`), the
-//! embedded font and its text layout (`text.rs`), series with gaps (`series.rs`), axis ranges
-//! and ticks (`axes.rs`), the title and legend strips (`legend.rs`), chart building and the
-//! drawing primitives (`chart.rs`) and the colours (`palette.rs`).
+//! print size and the font sizes in points (`print.rs`: figures are laid out for a paper at
+//! 300 dpi, e.g. 6 × 5.5 in = 1800 × 1650 px), the embedded font and its text layout
+//! (`text.rs`), units and their labels (`units.rs`), series with gaps (`series.rs`), axis
+//! ranges and ticks (`axes.rs`), the title and legend strips (`legend.rs`), chart building and
+//! the drawing primitives (`chart.rs`), clipping to a zoomed axis (`clip.rs`), marker shapes
+//! (`marker.rs`) and the colours (`palette.rs`).
 //!
 //! Each input is a plain serialisable struct; [`render`] turns any of them into a [`Rendered`]
 //! figure (SVG string + PNG bytes), and [`Rendered::write`] saves both through
-//! [`crate::atomic::write`]. PNG text is drawn with a DejaVu Sans subset embedded in the binary
-//! (`assets/fonts/`, licence alongside), registered with plotters' `ab_glyph` font table under
-//! the generic name `sans-serif`; SVG text references that same generic family. Points whose
-//! value is `None` or not finite are gaps: lines break there and nothing is drawn.
+//! [`crate::atomic::write`]. The PNG carries its resolution ([`DPI`]) in a pHYs chunk and the
+//! SVG its size in inches, so both print at the size they were laid out for. PNG text is drawn
+//! with a DejaVu Sans subset embedded in the binary (`assets/fonts/`, licence alongside),
+//! registered with plotters' `ab_glyph` font table under the generic name `sans-serif`; SVG
+//! text references that same generic family. Points whose value is `None` or not finite are
+//! gaps: lines break there and nothing is drawn.
 //!
 //! ```no_run
 //! use pipeline::report::figures::{FlutterTimePlot, Series, render_to};
@@ -35,22 +41,29 @@
 
 mod axes;
 mod chart;
+mod clip;
 mod error;
 mod flutter_time;
 mod legend;
 mod lift;
+mod marker;
 mod palette;
+mod print;
 mod render;
 mod series;
 mod span_sweep;
 mod text;
+mod units;
 mod vg;
 
 pub use axes::{padded_range, tick_label};
 pub use error::PlotError;
 pub use flutter_time::FlutterTimePlot;
 pub use lift::LiftPlot;
+pub use marker::{MARKERS, Marker, marker};
+pub use print::{DPI, PIXELS_PER_METRE};
 pub use render::{Figure, Rendered, render, render_to};
 pub use series::{Series, finite_runs, percent_change};
 pub use span_sweep::SpanSweepPlot;
-pub use vg::{FlutterPoint, FrequencyUnit, ModeCurve, VgPlot, VgPoint};
+pub use units::{DampingAxis, FrequencyUnit, Units, significant};
+pub use vg::{Crossing, CrossingKind, ModeCurve, VgPlot, VgPoint, VgStyle, mode_look};

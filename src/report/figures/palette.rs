@@ -2,8 +2,9 @@
 
 use plotters::style::RGBColor;
 
-/// Okabe-Ito colour-blind-safe palette.
-const PALETTE: [RGBColor; 7] = [
+/// Okabe-Ito (Wong 2011) colour-blind-safe palette, all eight colours: blue, vermillion,
+/// bluish green, reddish purple, orange, sky blue, black, yellow (the faintest on white, last).
+const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -11,6 +12,7 @@ const PALETTE: [RGBColor; 7] = [
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
 ];
 /// Major grid lines.
 pub(super) const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
@@ -23,7 +25,8 @@ pub(super) const DIVERGENCE: RGBColor = RGBColor(150, 20, 40);
 /// The shaded morph phase (the palette's sky blue, drawn faint).
 pub(super) const MORPH_BAND: RGBColor = RGBColor(86, 180, 233);
 
-/// Colour of the `i`-th series (the palette repeats).
+
+/// Colour of the `i`-th series (the palette repeats after [`COLOURS`]).
 pub(super) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }

@@ -6,13 +6,14 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::error::{PlotError, draw_error};
+use super::print::{DPI, PIXELS_PER_METRE};
 use super::text::{TextFix, embedded_font, register_font};
 
 /// A figure that can be drawn on any plotters backend.
 pub trait Figure {
     /// Short name used in error messages.
     const NAME: &'static str;
-    /// Pixel size (width, height).
+    /// Pixel size (width, height) at [`DPI`].
     fn size(&self) -> (u32, u32);
     /// Check the input before drawing (finite data present, etc.).
     fn validate(&self) -> Result<(), PlotError>;
@@ -78,7 +79,26 @@ pub fn render<F: Figure>(fig: &F) -> Result<Rendered, PlotError> {
         figure: F::NAME,
         source,
     })?;
-    Ok(Rendered { svg, png, size })
+    Ok(Rendered {
+        svg: svg_in_inches(svg, size),
+        png,
+        size,
+    })
+}
+
+/// The SVG with its width and height in inches at [`DPI`] (plotters writes pixels); the
+/// viewBox keeps the pixel coordinates, so it prints at the size the figure was laid out for.
+fn svg_in_inches(svg: String, (w, h): (u32, u32)) -> String {
+    let pixels = format!("<svg width=\"{w}\" height=\"{h}\" ");
+    let inches = |px: u32| {
+        let s = format!("{:.3}", f64::from(px) / f64::from(DPI));
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    let printed = format!("<svg width=\"{}in\" height=\"{}in\" ", inches(w), inches(h));
+    match svg.strip_prefix(&pixels) {
+        Some(rest) => printed + rest,
+        None => svg,
+    }
 }
 
 /// Fill the backend white, draw the figure and present it (the backend is finished when it
@@ -97,17 +117,22 @@ pub fn render_to(fig: &impl Figure, dir: &Path, stem: &str) -> Result<Rendered, 
     Ok(r)
 }
 
-/// Encode an 8-bit RGB buffer as PNG.
+/// Encode an 8-bit RGB buffer as PNG with its resolution ([`DPI`]) in the pHYs chunk.
 fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::EncodingError> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Default);
-        // A fixed "Up" filter: as small as adaptive filtering on these flat-colour plots
-        // (36 kB for a 1000x620 figure) at half the encoding time.
+        enc.set_compression(png::Compression::Fast);
+        // A fixed "Up" filter: as small as adaptive filtering on these flat-colour plots at
+        // half the encoding time.
         enc.set_filter(png::FilterType::Up);
+        enc.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: PIXELS_PER_METRE,
+            yppu: PIXELS_PER_METRE,
+            unit: png::Unit::Meter,
+        }));
         let mut writer = enc.write_header()?;
         writer.write_image_data(rgb)?;
         writer.finish()?;

@@ -6,10 +6,10 @@ use plotters::prelude::*;
 use serde::Serialize;
 
 use super::axes::{mesh, padded_range};
-use super::chart::{build, draw_series_lines};
+use super::chart::{Marks, build, draw_series_lines};
 use super::error::draw_error;
 use super::legend::{frame, series_keys};
-use super::palette::colour;
+use super::print::inches;
 use super::series::{finite_xs, finite_ys, has_finite, percent_change};
 use super::{Figure, PlotError, Series};
 
@@ -27,7 +27,7 @@ impl Figure for SpanSweepPlot {
     const NAME: &'static str = "flutter-speed-vs-span-extension plot";
 
     fn size(&self) -> (u32, u32) {
-        (1000, 900)
+        inches(6.0, 5.5)
     }
 
     fn validate(&self) -> Result<(), PlotError> {
@@ -48,7 +48,11 @@ impl Figure for SpanSweepPlot {
         let xr = padded_range(finite_xs(&self.series), 0.02, None).unwrap_or(0.0..1.0);
         let yr_c = padded_range(finite_ys(&change), 0.06, Some(0.0)).unwrap_or(-1.0..1.0);
         let yr_v = padded_range(finite_ys(&self.series), 0.06, Some(0.0)).unwrap_or(0.0..1.0);
-        let dots = self.series.iter().all(|s| s.points.len() <= 40);
+        let marks = if self.series.iter().all(|s| s.points.len() <= 40) {
+            Marks::Every
+        } else {
+            Marks::Few
+        };
 
         let h = body.dim_in_pixel().1;
         let (upper, lower) = body.split_vertically(h / 2);
@@ -72,7 +76,7 @@ impl Figure for SpanSweepPlot {
             let mut chart = build(area, caption, xr.clone(), yr).map_err(e)?;
             mesh(&mut chart, "span extension p (%)", y_desc).map_err(e)?;
             for (i, s) in series.iter().enumerate() {
-                draw_series_lines(&mut chart, s, colour(i), dots).map_err(e)?;
+                draw_series_lines(&mut chart, s, i, marks).map_err(e)?;
             }
         }
         Ok(())

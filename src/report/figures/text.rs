@@ -23,11 +23,11 @@ const FAMILY: &str = "sans-serif";
 /// `font-size = size / 1.24`); [`layout_line`] follows the same convention.
 const NOMINAL_PER_EM: f64 = 1.24;
 
-/// Text style whose em is `em_px` pixels in both the SVG and the PNG.
-pub(super) fn font(em_px: u32) -> TextStyle<'static> {
-    (FAMILY, f64::from(em_px) * NOMINAL_PER_EM)
-        .into_font()
-        .color(&BLACK)
+/// Text style whose em is `points` typographic points at the print resolution
+/// ([`super::print::DPI`]), in both the SVG and the PNG.
+pub(super) fn font(points: f64) -> TextStyle<'static> {
+    let em_px = points * f64::from(super::print::DPI) / 72.0;
+    (FAMILY, em_px * NOMINAL_PER_EM).into_font().color(&BLACK)
 }
 
 /// Register the embedded font once per process.

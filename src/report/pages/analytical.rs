@@ -1,50 +1,75 @@
 //! The report of an analytical run: flutter speed against span extension (the paper's Fig 4b)
-//! and the V-g / V-ω curves (Fig 4a) of the first and last state of each variant, from the rows
-//! of `flutter_summary.csv` and `vg.csv`.
+//! and the V-g / V-f curves (Fig 4a) of the first and last state of each variant, then the
+//! summary table, from the rows of `flutter_summary.csv` and `vg.csv`.
 
 use std::path::{Path, PathBuf};
 
-use super::{RunInfo, cell, headers};
+use super::{RunInfo, cell};
 use crate::report::ReportError;
 use crate::report::figures::{
-    self, FlutterPoint, FrequencyUnit, ModeCurve, Series, SpanSweepPlot, VgPlot, VgPoint,
+    self, Crossing, CrossingKind, DampingAxis, ModeCurve, Series, SpanSweepPlot, Units, VgPlot,
+    VgPoint, VgStyle,
 };
 use crate::report::html::{self, ReportFigure, ReportPage, Table};
 use crate::results::summary::variants;
-use crate::results::{SummaryRow, VgRow};
+use crate::results::{CsvFile, SummaryRow, VgRow};
 
-/// The V-g / V-f figure of one state, from its `vg.csv` rows and its summary row.
-pub fn vg_figure(summary: &SummaryRow, vg: &[&VgRow]) -> VgPlot {
+/// The legend label of tracked mode `m` (its index in `vg.csv` and `critical_mode`).
+fn mode_label(m: usize) -> String {
+    format!("mode {m}")
+}
+
+/// The title of a state's V-g figure: the variant, and for a sweep its extension, for SI
+/// units its semi-span (a typical section has none).
+fn state_title(s: &SummaryRow, units: Units, sweep: bool) -> String {
+    let mut parts = vec![s.variant.clone()];
+    if sweep {
+        parts.push(format!("p = {:.0} %", 100.0 * s.p));
+    }
+    if !units.is_nondimensional() {
+        parts.push(format!("semi-span {:.3} m", s.span_m));
+    }
+    match parts.split_first() {
+        Some((v, rest)) if !rest.is_empty() => format!("{v}: {}", rest.join(", ")),
+        _ => s.variant.clone(),
+    }
+}
+
+/// The V-g / V-f figure of one state, from its `vg.csv` rows and its summary row (the flutter
+/// point of the summary is its one crossing); `sweep` says whether the run has several
+/// states per variant (then the title names the extension).
+pub fn vg_figure(summary: &SummaryRow, vg: &[&VgRow], style: VgStyle, sweep: bool) -> VgPlot {
     let n_modes = vg.iter().map(|r| r.mode + 1).max().unwrap_or(0);
     let modes = (0..n_modes)
         .map(|m| ModeCurve {
-            label: format!("mode {m}"),
+            label: mode_label(m),
             points: vg
                 .iter()
                 .filter(|pt| pt.mode == m)
                 .map(|pt| VgPoint {
                     speed: pt.speed_m_s,
-                    damping_pct: 100.0 * pt.damping,
+                    zeta: pt.damping,
                     freq_hz: pt.frequency_hz,
                     converged: pt.converged,
                 })
                 .collect(),
         })
         .collect();
+    let flutter = summary
+        .flutter_speed_m_s
+        .zip(summary.flutter_frequency_hz)
+        .map(|(speed, freq_hz)| Crossing {
+            speed,
+            freq_hz,
+            kind: CrossingKind::Onset,
+            mode: summary.critical_mode.filter(|&m| m < n_modes),
+        });
     VgPlot {
-        title: format!(
-            "{}: p = {:.0} %, semi-span {:.3} m",
-            summary.variant,
-            100.0 * summary.p,
-            summary.span_m
-        ),
+        title: state_title(summary, style.units, sweep),
         modes,
-        flutter: summary
-            .flutter_speed_m_s
-            .zip(summary.flutter_frequency_hz)
-            .map(|(speed, freq_hz)| FlutterPoint { speed, freq_hz }),
+        crossings: flutter.into_iter().collect(),
         divergence_speed: summary.divergence_speed_m_s,
-        frequency_unit: FrequencyUnit::RadPerS,
+        style,
     }
 }
 
@@ -66,34 +91,46 @@ pub fn span_sweep_figure(name: &str, rows: &[SummaryRow]) -> SpanSweepPlot {
     }
 }
 
-/// The summary table: every state of every variant.
-pub fn summary_table(rows: &[SummaryRow]) -> Table {
+/// The summary table: every state of every variant, in the run's units (no extension column
+/// without a sweep, no span for a typical section).
+pub fn summary_table(rows: &[SummaryRow], run: &RunInfo<'_>, sweep: bool) -> Table {
+    let (u, f) = (run.units, run.frequency);
+    let speed = |v: Option<f64>| cell(v.map(|v| u.speed(v)));
+    let mut heads = vec!["variant".to_string()];
+    if sweep {
+        heads.push("p".into());
+    }
+    if !u.is_nondimensional() {
+        heads.push("semi-span m".into());
+    }
+    heads.extend([
+        u.speed_header("F"),
+        u.frequency_header(f, "F"),
+        u.speed_header("div"),
+        "ΔV_F %".into(),
+    ]);
+    let body = rows.iter().map(|r| {
+        let mut row = vec![r.variant.clone()];
+        if sweep {
+            row.push(format!("{:.2}", r.p));
+        }
+        if !u.is_nondimensional() {
+            row.push(format!("{:.3}", r.span_m));
+        }
+        row.extend([
+            speed(r.flutter_speed_m_s),
+            cell(r.flutter_frequency_hz.map(|x| u.frequency(f, x))),
+            speed(r.divergence_speed_m_s),
+            r.change_from_baseline_pct
+                .map_or("–".into(), |x| format!("{x:.2}")),
+        ]);
+        row
+    });
     Table {
-        caption: Some("Flutter summary (all states: flutter_summary.csv)".into()),
-        headers: headers(&[
-            "variant",
-            "p",
-            "semi-span m",
-            "V_F m/s",
-            "f_F Hz",
-            "V_div m/s",
-            "ΔV_F %",
-        ]),
-        rows: rows
-            .iter()
-            .map(|r| {
-                vec![
-                    r.variant.clone(),
-                    format!("{:.2}", r.p),
-                    format!("{:.3}", r.span_m),
-                    cell(r.flutter_speed_m_s),
-                    cell(r.flutter_frequency_hz),
-                    cell(r.divergence_speed_m_s),
-                    r.change_from_baseline_pct
-                        .map_or("–".into(), |x| format!("{x:.2}")),
-                ]
-            })
-            .collect(),
+        caption: Some("Flutter summary".into()),
+        headers: heads,
+        rows: body.collect(),
+        source: Some(SummaryRow::FILE.into()),
     }
 }
 
@@ -111,17 +148,39 @@ fn vg_states(summary: &[SummaryRow]) -> Vec<&SummaryRow> {
     picked
 }
 
+/// The caption of a V-g figure in the run's style.
+fn vg_caption(style: VgStyle) -> String {
+    let damping = match style.damping {
+        DampingAxis::G => "structural damping g = 2ζ (NASTRAN convention)",
+        DampingAxis::Zeta => "damping ratio ζ",
+    };
+    format!(
+        "(a) {damping} and (b) frequency of each tracked mode against {}; a colour and a \
+         marker per mode. Real (overdamped) roots are drawn on their own strip, × marks \
+         unconverged p-k points, rings the flutter onsets, squares re-stabilisations, the \
+         dashed lines the flutter and divergence speeds. Modes above the frequency axis are \
+         listed under it.",
+        if style.units.is_nondimensional() {
+            "reduced speed V/(bω_θ)"
+        } else {
+            "airspeed"
+        }
+    )
+}
+
 /// Render the figures and `report.html` into `dir` (next to the result files); returns the
 /// page's path.
 pub fn write(
     dir: &Path,
-    run: RunInfo<'_>,
+    run: &RunInfo<'_>,
     summary: &[SummaryRow],
     vg: &[VgRow],
 ) -> Result<PathBuf, ReportError> {
+    let style = run.vg_style();
+    // A sweep: some variant has more than one state.
+    let sweep = summary.len() > variants(summary).len();
     let mut figures = Vec::new();
-    // Flutter against extension only when some variant has more than one state.
-    if summary.len() > variants(summary).len() {
+    if sweep {
         let stem = "flutter_vs_extension";
         let fig = figures::render_to(&span_sweep_figure(run.name, summary), dir, stem)?;
         figures.push(ReportFigure::from_rendered(
@@ -137,11 +196,11 @@ pub fn write(
             .filter(|r| r.variant == s.variant && r.p == s.p)
             .collect();
         let stem = format!("vg_{}_p{:03.0}", s.variant, 100.0 * s.p);
-        let fig = figures::render_to(&vg_figure(s, &rows), dir, &stem)?;
+        let plot = vg_figure(s, &rows, style, sweep);
+        let fig = figures::render_to(&plot, dir, &stem)?;
         figures.push(ReportFigure::from_rendered(
-            format!("V-g and V-ω: {}, p = {:.0} %", s.variant, 100.0 * s.p),
-            "Damping ratio ζ and frequency of each tracked mode against airspeed; \
-             × marks unconverged p-k points, the ring the flutter crossing.",
+            format!("V-g and V-f: {}", plot.title),
+            vg_caption(style),
             &fig,
             &stem,
         ));
@@ -149,7 +208,8 @@ pub fn write(
     let page = ReportPage {
         title: format!("{}: flutter report", run.name),
         notes: run.notes(),
-        tables: vec![summary_table(summary)],
+        provenance: run.provenance.clone(),
+        tables: vec![summary_table(summary, run, sweep)],
         figures,
     };
     html::write_page(dir, &page)
@@ -198,6 +258,49 @@ mod tests {
     }
 
     #[test]
+    fn tables_and_titles_follow_the_units() {
+        let rows = [state("qs", 0.0), state("qs", 0.5)];
+        let si = RunInfo::new("r");
+        let t = summary_table(&rows, &si, true);
+        assert_eq!(t.headers[..4], ["variant", "p", "semi-span m", "V_F m/s"]);
+        assert_eq!(t.rows[1][2], "20.250");
+        assert_eq!(t.source.as_deref(), Some("flutter_summary.csv"));
+        assert_eq!(state_title(&rows[1], si.units, true), "qs: p = 50 %, semi-span 20.250 m");
+        assert_eq!(state_title(&rows[0], si.units, false), "qs: semi-span 13.500 m");
+        // A typical section with b·ω_θ = 2·5 m/s: no extension, no span, V/(bω_θ).
+        let section = RunInfo {
+            units: Units::Nondimensional {
+                semi_chord_m: 2.0,
+                omega_theta_rad_s: 5.0,
+            },
+            ..RunInfo::new("r")
+        };
+        let t = summary_table(&rows[..1], &section, false);
+        assert_eq!(
+            t.headers,
+            ["variant", "V_F/(bω_θ)", "ω_F/ω_θ", "V_div/(bω_θ)", "ΔV_F %"]
+        );
+        // 27 m/s / 10 m/s = 2.7; ω/ω_θ = 2π·1.2/5.
+        assert_eq!(t.rows[0][1], "2.700");
+        assert_eq!(t.rows[0][2], format!("{:.3}", std::f64::consts::TAU * 1.2 / 5.0));
+        assert_eq!(state_title(&rows[0], section.units, false), "qs");
+    }
+
+    #[test]
+    fn the_flutter_point_is_the_figures_crossing() {
+        let s = state("qs", 0.0);
+        let vg = curve("qs", 0.0);
+        let rows: Vec<&VgRow> = vg.iter().collect();
+        let plot = vg_figure(&s, &rows, VgStyle::default(), false);
+        assert_eq!(plot.modes.len(), 2);
+        assert_eq!(plot.modes[1].label, "mode 1");
+        assert_eq!(plot.crossings.len(), 1);
+        assert_eq!(plot.crossings[0].kind, CrossingKind::Onset);
+        assert_eq!(plot.crossings[0].mode, Some(1));
+        assert_eq!(plot.modes[0].points[0].zeta, vg[0].damping);
+    }
+
+    #[test]
     fn page_has_the_sweep_and_the_first_and_last_state_of_each_variant() {
         let ps = [0.0, 0.45, 0.9];
         let summary: Vec<SummaryRow> = ["qs", "th"]
@@ -216,10 +319,11 @@ mod tests {
             .collect();
         let dir = tempfile::tempdir().unwrap();
         let run = RunInfo {
-            name: "sweep",
             description: Some("a <test> run"),
+            provenance: vec![("backend".into(), "analytical".into())],
+            ..RunInfo::new("sweep")
         };
-        let path = write(dir.path(), run, &summary, &vg).unwrap();
+        let path = write(dir.path(), &run, &summary, &vg).unwrap();
         let html = std::fs::read_to_string(path).unwrap();
         assert!(html.contains("<h1>sweep: flutter report</h1>"));
         assert!(html.contains("<p>a &lt;test&gt; run</p>"));

@@ -1,5 +1,5 @@
 //! The report of a CFD run: lift on the morphing wing (the paper's Fig 6) from the rows of
-//! `forces.csv`, flutter speed against time (Fig 7) from `flutter_vs_time.csv`, and a table of
+//! `forces.csv`, flutter speed against time (Fig 7) from `flutter_vs_time.csv`, then a table of
 //! the start and end of each phase.
 
 use std::path::{Path, PathBuf};
@@ -9,7 +9,7 @@ use crate::physics::morph::Phase;
 use crate::report::ReportError;
 use crate::report::figures::{self, FlutterTimePlot, LiftPlot, Series};
 use crate::report::html::{self, ReportFigure, ReportPage, Table};
-use crate::results::{FlutterTimeRow, ForceRow};
+use crate::results::{CsvFile, FlutterTimeRow, ForceRow};
 
 /// Fig 6: the raw lift against semi-span during the morph and against time after it.
 pub fn lift_figure(name: &str, forces: &[ForceRow]) -> LiftPlot {
@@ -67,7 +67,7 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
     };
     let end_of_morph = flutter.iter().rfind(|r| r.phase == Phase::Morph);
     Table {
-        caption: Some("Flutter during and after the morph (all rows: flutter_vs_time.csv)".into()),
+        caption: Some("Flutter during and after the morph".into()),
         headers: headers(&[
             "",
             "t s",
@@ -85,6 +85,7 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
         .into_iter()
         .flatten()
         .collect(),
+        source: Some(FlutterTimeRow::FILE.into()),
     }
 }
 
@@ -92,7 +93,7 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
 /// page's path. `morph_end_s` is the end of the morph, s.
 pub fn write(
     dir: &Path,
-    run: RunInfo<'_>,
+    run: &RunInfo<'_>,
     morph_end_s: f64,
     forces: &[ForceRow],
     flutter: &[FlutterTimeRow],
@@ -103,6 +104,7 @@ pub fn write(
     let page = ReportPage {
         title: format!("{}: flutter of the morphing wing", run.name),
         notes: run.notes(),
+        provenance: run.provenance.clone(),
         tables: vec![phase_table(flutter)],
         figures: vec![
             ReportFigure::from_rendered(

@@ -1,5 +1,6 @@
 //! The report pages of a run: which figures and tables `report.html` has, composed from the
-//! result rows ([`crate::results`]) and written next to them.
+//! result rows ([`crate::results`]) and written next to them. Every page opens with the
+//! provenance of its results, shows its figures first and its tables after them.
 //!
 //! - [`analytical`]: flutter against span extension and the V-g / V-f curves of the first and
 //!   last state of each variant, with the summary table;
@@ -9,19 +10,52 @@
 pub mod analytical;
 pub mod cfd;
 
-/// What a page says about the run itself.
-#[derive(Debug, Clone, Copy)]
+use crate::report::figures::{DampingAxis, FrequencyUnit, Units, VgStyle};
+
+/// What a page says about the run itself, and how it shows its values.
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunInfo<'a> {
     /// The pipeline's name (in the titles).
     pub name: &'a str,
     /// The pipeline's description (a note under the page title).
     pub description: Option<&'a str>,
+    /// Where the results come from, shown at the top of the page as (what, value) rows, e.g.
+    /// ("backend", "canned"), ("OpenFOAM", "v1912"), ("mesh", …), ("command", …), ("date", …).
+    pub provenance: Vec<(String, String)>,
+    /// SI or non-dimensional speeds and frequencies (a typical section has no span and its
+    /// speeds are V/(bω_θ)).
+    pub units: Units,
+    /// Damping in the V-g figures: g = 2ζ (default) or ζ.
+    pub damping: DampingAxis,
+    /// Frequencies in figures and tables: Hz (default) or rad/s.
+    pub frequency: FrequencyUnit,
 }
 
-impl RunInfo<'_> {
+impl<'a> RunInfo<'a> {
+    /// A run named `name` with no description or provenance, SI units, g and Hz.
+    pub fn new(name: &'a str) -> Self {
+        Self {
+            name,
+            description: None,
+            provenance: Vec::new(),
+            units: Units::Si,
+            damping: DampingAxis::G,
+            frequency: FrequencyUnit::Hz,
+        }
+    }
+
     /// The notes under the page title.
     fn notes(&self) -> Vec<String> {
         self.description.iter().map(|d| d.to_string()).collect()
+    }
+
+    /// The style of the V-g figures.
+    fn vg_style(&self) -> VgStyle {
+        VgStyle {
+            damping: self.damping,
+            frequency: self.frequency,
+            units: self.units,
+        }
     }
 }
 

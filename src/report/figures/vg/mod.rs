@@ -1,0 +1,326 @@
+//! Fig 4a: the V-g / V-f plot of one morph state: damping and frequency of the tracked modes
+//! against airspeed, the way flutter results are read and compared with NASTRAN's SOL 145.
+//!
+//! - every mode has its own colour (Okabe-Ito) and marker shape, markers every few points, so
+//!   that twelve modes stay apart in grey-scale print;
+//! - damping is g = 2ζ or ζ ([`DampingAxis`]); its axis covers the oscillatory roots only;
+//! - overdamped (real) roots are drawn in a strip of their own under the damping panel, as open
+//!   markers on a "decaying" and a "growing" lane, instead of at ζ = ±1 ([`VgPoint::is_real_root`]);
+//! - the frequency axis is zoomed to the modes that matter ([`zoom`]); the modes above it are
+//!   listed, with their frequencies, in a note under the plot;
+//! - every damping crossing is marked (onsets with rings, re-stabilisations with squares), the
+//!   first onset named the flutter point, and the divergence speed drawn as a dashed line, all
+//!   with their values.
+
+mod annotate;
+mod panels;
+mod zoom;
+
+use std::ops::Range;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::Serialize;
+
+use super::axes::padded_range;
+use super::chart::build;
+use super::error::draw_error;
+use super::legend::{Key, draw_legend, frame, legend_height};
+use super::marker::{Marker, look};
+use super::print::{inches, pt};
+use super::units::{DampingAxis, FrequencyUnit, Units};
+use super::{Figure, PlotError};
+
+/// One p-k solution point of a tracked mode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VgPoint {
+    /// Airspeed (m/s).
+    pub speed: f64,
+    /// Damping ratio ζ = −Re(p)/|p| (positive: stable; ±1: a real root).
+    pub zeta: f64,
+    /// Frequency Im(p)/2π (Hz).
+    pub freq_hz: f64,
+    /// Whether the p-k iteration converged at this point.
+    pub converged: bool,
+}
+
+/// |ζ| above which a root counts as real: Im(p)/|p| = √(1 − ζ²) < 1.5·10⁻³.
+const REAL_ROOT_ZETA: f64 = 1.0 - 1e-6;
+
+impl VgPoint {
+    /// Whether the root is real (overdamped, non-oscillatory): zero frequency or |ζ| = 1 to
+    /// within [`REAL_ROOT_ZETA`].
+    pub fn is_real_root(&self) -> bool {
+        self.freq_hz == 0.0 || self.zeta.abs() >= REAL_ROOT_ZETA
+    }
+
+    fn is_finite(&self) -> bool {
+        self.speed.is_finite() && self.zeta.is_finite() && self.freq_hz.is_finite()
+    }
+}
+
+/// One tracked mode's V-g / V-f curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeCurve {
+    /// Legend label, e.g. "1B" or "mode 1".
+    pub label: String,
+    /// Points in increasing speed.
+    pub points: Vec<VgPoint>,
+}
+
+/// Whether damping crosses zero towards instability or back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum CrossingKind {
+    /// Damping falls through zero: the mode goes unstable (the lowest is the flutter point).
+    Onset,
+    /// Damping rises through zero: the mode is stable again.
+    Restabilisation,
+}
+
+/// A zero crossing of an oscillatory mode's damping.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Crossing {
+    /// Speed of the crossing (m/s).
+    pub speed: f64,
+    /// Frequency of the mode there (Hz).
+    pub freq_hz: f64,
+    /// Onset or re-stabilisation.
+    pub kind: CrossingKind,
+    /// Index of the crossing mode in [`VgPlot::modes`], if known (drawn in its colour).
+    pub mode: Option<usize>,
+}
+
+/// How a [`VgPlot`] shows its values.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct VgStyle {
+    /// Damping as g = 2ζ (default) or ζ.
+    pub damping: DampingAxis,
+    /// Frequencies in Hz (default) or rad/s (SI units only).
+    pub frequency: FrequencyUnit,
+    /// SI or non-dimensional speeds and frequencies.
+    pub units: Units,
+}
+
+/// Fig 4a: V-g and V-f of one morph state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VgPlot {
+    /// Figure title, e.g. "Baseline wing (p = 0 %)".
+    pub title: String,
+    /// Tracked modes.
+    pub modes: Vec<ModeCurve>,
+    /// Every damping crossing found in the speed range, in any order.
+    pub crossings: Vec<Crossing>,
+    /// The divergence speed (m/s), if one was found in the speed range.
+    pub divergence_speed: Option<f64>,
+    /// Units and axes.
+    pub style: VgStyle,
+}
+
+/// The colour and marker of mode `i`: distinct pairs for the first 24 modes.
+pub fn mode_look(i: usize) -> (RGBColor, Marker) {
+    look(i)
+}
+
+/// A point as shown: speed, damping and frequency in the plot's units.
+#[derive(Debug, Clone, Copy)]
+struct Shown {
+    x: f64,
+    damping: f64,
+    freq: f64,
+    real: bool,
+    converged: bool,
+}
+
+impl VgPlot {
+    /// Each mode's finite points in the plot's units.
+    fn shown(&self) -> Vec<Vec<Shown>> {
+        let s = self.style;
+        self.modes
+            .iter()
+            .map(|m| {
+                m.points
+                    .iter()
+                    .filter(|p| p.is_finite())
+                    .map(|p| Shown {
+                        x: s.units.speed(p.speed),
+                        damping: s.damping.value(p.zeta),
+                        freq: s.units.frequency(s.frequency, p.freq_hz),
+                        real: p.is_real_root(),
+                        converged: p.converged,
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The crossings in increasing speed; the first onset is the flutter point.
+    fn sorted_crossings(&self) -> Vec<Crossing> {
+        let mut c = self.crossings.clone();
+        c.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+        c
+    }
+
+    /// Speed axis: every point, crossing and the divergence speed.
+    fn speed_range(&self, shown: &[Vec<Shown>]) -> Range<f64> {
+        let u = self.style.units;
+        padded_range(
+            shown
+                .iter()
+                .flatten()
+                .map(|p| p.x)
+                .chain(self.crossings.iter().map(|c| u.speed(c.speed)))
+                .chain(self.divergence_speed.map(|v| u.speed(v))),
+            0.02,
+            None,
+        )
+        .unwrap_or(0.0..1.0)
+    }
+
+    /// Damping axis: the oscillatory roots only, with zero.
+    fn damping_range(shown: &[Vec<Shown>]) -> Range<f64> {
+        let osc = shown.iter().flatten().filter(|p| !p.real);
+        padded_range(osc.map(|p| p.damping), 0.06, Some(0.0)).unwrap_or(-1.0..1.0)
+    }
+
+    /// Legend: the modes, then the markers that appear.
+    fn keys(&self, shown: &[Vec<Shown>]) -> Vec<(String, Key)> {
+        let mut keys: Vec<(String, Key)> = self
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let (c, mk) = mode_look(i);
+                (m.label.clone(), Key::LineMarker(c, mk))
+            })
+            .collect();
+        if shown.iter().flatten().any(|p| !p.converged) {
+            keys.push(("not converged".into(), Key::Cross(super::palette::MARK)));
+        }
+        keys.extend(annotate::keys(self));
+        keys
+    }
+
+    fn check_finite(what: &'static str, v: f64) -> Result<(), PlotError> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(PlotError::NotFinite {
+                figure: Self::NAME,
+                what,
+                value: v,
+            })
+        }
+    }
+}
+
+impl Figure for VgPlot {
+    const NAME: &'static str = "V-g/V-f plot";
+
+    fn size(&self) -> (u32, u32) {
+        inches(6.0, 5.5)
+    }
+
+    fn validate(&self) -> Result<(), PlotError> {
+        if self.modes.iter().flat_map(|m| &m.points).all(|p| !p.is_finite()) {
+            return Err(PlotError::NoData {
+                figure: Self::NAME,
+                what: format!("the {} mode curve(s)", self.modes.len()),
+            });
+        }
+        for c in &self.crossings {
+            Self::check_finite("crossing speed", c.speed)?;
+            Self::check_finite("crossing frequency", c.freq_hz)?;
+        }
+        if let Some(v) = self.divergence_speed {
+            Self::check_finite("divergence speed", v)?;
+        }
+        if let Units::Nondimensional {
+            semi_chord_m,
+            omega_theta_rad_s,
+        } = self.style.units
+        {
+            Self::check_finite("semi-chord", semi_chord_m)?;
+            Self::check_finite("pitch frequency", omega_theta_rad_s)?;
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let e = |e| draw_error(Self::NAME, e);
+        let shown = self.shown();
+        let zoom = zoom::frequency_zoom(self, &shown);
+        let body = frame(root, &self.title, &self.keys(&shown)).map_err(e)?;
+        let note = zoom.note(self);
+        let (w, h) = body.dim_in_pixel();
+        let note_h = if note.is_empty() {
+            0
+        } else {
+            legend_height(&body, &note)
+        };
+        let (body, note_area) = body.split_vertically(h - note_h);
+        let has_real = shown.iter().flatten().any(|p| p.real);
+        let strip_h = if has_real { pt(56.0) } else { 0 };
+        let panel_h = (h - note_h - strip_h) / 2;
+        let (upper, rest) = body.split_vertically(panel_h);
+        let (strip, lower) = rest.split_vertically(strip_h);
+        let xr = self.speed_range(&shown);
+
+        let yr = Self::damping_range(&shown);
+        let caption = "(a) damping";
+        let mut chart = build(&upper, caption, xr.clone(), yr.clone()).map_err(e)?;
+        panels::damping(self, &mut chart, &shown).map_err(e)?;
+        annotate::damping(self, &mut chart).map_err(e)?;
+        if has_real {
+            panels::real_roots(self, &strip, &shown, xr.clone()).map_err(e)?;
+        }
+        let mut chart = build(&lower, "(b) frequency", xr, zoom.range.clone()).map_err(e)?;
+        panels::frequency(self, &mut chart, &shown).map_err(e)?;
+        annotate::frequency(self, &mut chart).map_err(e)?;
+        if !note.is_empty() {
+            debug_assert!(note_area.dim_in_pixel().0 == w);
+            draw_legend(&note_area, &note).map_err(e)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(zeta: f64, freq_hz: f64) -> VgPoint {
+        VgPoint {
+            speed: 1.0,
+            zeta,
+            freq_hz,
+            converged: true,
+        }
+    }
+
+    #[test]
+    fn real_roots_are_zero_frequency_or_critically_damped() {
+        assert!(point(1.0, 0.0).is_real_root());
+        assert!(point(-0.999_999_999, 1e-9).is_real_root());
+        assert!(point(0.3, 0.0).is_real_root());
+        // ζ = 0.9998 still oscillates: Im(p)/|p| = 0.02.
+        assert!(!point(0.9998, 0.01).is_real_root());
+    }
+
+    #[test]
+    fn damping_axis_comes_from_the_oscillatory_roots() {
+        let plot = VgPlot {
+            title: String::new(),
+            modes: vec![ModeCurve {
+                label: "m".into(),
+                points: vec![point(0.05, 2.0), point(-0.05, 1.0), point(1.0, 0.0)],
+            }],
+            crossings: Vec::new(),
+            divergence_speed: None,
+            style: VgStyle::default(),
+        };
+        // g = 2ζ of the two oscillatory points, ±0.1, padded by 6 %; the real root (g = 2) is
+        // not on the axis.
+        let r = VgPlot::damping_range(&plot.shown());
+        assert!((r.start + 0.112).abs() < 1e-9 && (r.end - 0.112).abs() < 1e-9, "{r:?}");
+    }
+}
