@@ -184,7 +184,12 @@ fn render_provenance(h: &mut String, rows: &[(String, String)]) {
     }
     h.push_str("<table class=\"provenance\">\n<caption>Provenance</caption>\n<tbody>\n");
     for (k, v) in rows {
-        let _ = writeln!(h, "<tr><th scope=\"row\">{}</th><td>{}</td></tr>", text(k), text(v));
+        let _ = writeln!(
+            h,
+            "<tr><th scope=\"row\">{}</th><td>{}</td></tr>",
+            text(k),
+            text(v)
+        );
     }
     h.push_str("</tbody>\n</table>\n");
 }

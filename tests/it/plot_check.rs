@@ -32,9 +32,7 @@ impl Image {
 
     /// Whether some pixel has exactly the colour `rgb`.
     pub fn has_colour(&self, rgb: (u8, u8, u8)) -> bool {
-        self.rgb
-            .chunks_exact(3)
-            .any(|p| (p[0], p[1], p[2]) == rgb)
+        self.rgb.chunks_exact(3).any(|p| (p[0], p[1], p[2]) == rgb)
     }
 }
 
@@ -85,10 +83,17 @@ pub fn check(r: &Rendered, stem: &str, labels: &[&str]) -> Image {
     );
     // The SVG prints at the size the PNG has at 300 dpi.
     let (w_in, h_in) = (svg_inches(&r.svg, "width"), svg_inches(&r.svg, "height"));
-    assert!((w_in * f64::from(DPI) - f64::from(r.size.0)).abs() < 1.0, "{stem}: {w_in} in");
-    assert!((h_in * f64::from(DPI) - f64::from(r.size.1)).abs() < 1.0, "{stem}: {h_in} in");
     assert!(
-        r.svg.contains(&format!("viewBox=\"0 0 {} {}\"", r.size.0, r.size.1)),
+        (w_in * f64::from(DPI) - f64::from(r.size.0)).abs() < 1.0,
+        "{stem}: {w_in} in"
+    );
+    assert!(
+        (h_in * f64::from(DPI) - f64::from(r.size.1)).abs() < 1.0,
+        "{stem}: {h_in} in"
+    );
+    assert!(
+        r.svg
+            .contains(&format!("viewBox=\"0 0 {} {}\"", r.size.0, r.size.1)),
         "{stem}: viewBox"
     );
     for l in labels {
@@ -119,5 +124,8 @@ pub fn check(r: &Rendered, stem: &str, labels: &[&str]) -> Image {
 /// The bottom `px` rows hold text (an x-axis description or a note).
 pub fn text_at_bottom(img: &Image, stem: &str, px: usize) {
     let n = img.dark_in(0..img.w, img.h - px..img.h);
-    assert!(n > 300, "{stem}: only {n} dark pixels in the bottom {px} px");
+    assert!(
+        n > 300,
+        "{stem}: only {n} dark pixels in the bottom {px} px"
+    );
 }

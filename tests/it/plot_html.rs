@@ -4,9 +4,7 @@
 
 use super::plot_check::decode;
 use pipeline::report::figures::{FlutterTimePlot, LiftPlot, Series, Units, render};
-use pipeline::report::html::{
-    FOLD_ROWS, ReportFigure, ReportPage, Table, render_html, write_html,
-};
+use pipeline::report::html::{FOLD_ROWS, ReportFigure, ReportPage, Table, render_html, write_html};
 use pipeline::report::pages::{RunInfo, analytical};
 use pipeline::results::{SummaryRow, VgRow};
 
@@ -116,7 +114,10 @@ fn page_is_self_contained_and_escaped() {
     write_html(&path, &page).unwrap();
     assert_eq!(std::fs::read_to_string(&path).unwrap(), html);
     for f in ["lift", "flutter_vs_time"] {
-        assert!(dir.path().join(format!("{f}.svg")).is_file(), "{f}.svg missing");
+        assert!(
+            dir.path().join(format!("{f}.svg")).is_file(),
+            "{f}.svg missing"
+        );
         // The written PNG decodes and says 300 dpi.
         let png = std::fs::read(dir.path().join(format!("{f}.png"))).unwrap();
         assert_eq!(decode(&png).w, 1800);
@@ -171,7 +172,11 @@ fn curves(variant: &str, p: f64, top_speed: f64) -> Vec<VgRow> {
         .flat_map(|mode| {
             (1..=20).map(move |i| {
                 let v = top_speed * f64::from(i) / 20.0;
-                let damping = if mode == 0 { 0.01 * f64::from(i) } else { 0.05 - 0.004 * f64::from(i) };
+                let damping = if mode == 0 {
+                    0.01 * f64::from(i)
+                } else {
+                    0.05 - 0.004 * f64::from(i)
+                };
                 let frequency_hz = 0.2 * (mode as f64 + 1.0);
                 VgRow {
                     variant: variant.into(),
@@ -192,21 +197,46 @@ fn curves(variant: &str, p: f64, top_speed: f64) -> Vec<VgRow> {
 #[test]
 fn a_sweep_page_folds_its_summary_after_the_figures() {
     let ps: Vec<f64> = (0..=FOLD_ROWS).map(|i| i as f64 / 20.0).collect();
-    let summary: Vec<SummaryRow> = ps.iter().map(|&p| state("qs", p, 13.5 * (1.0 + p))).collect();
+    let summary: Vec<SummaryRow> = ps
+        .iter()
+        .map(|&p| state("qs", p, 13.5 * (1.0 + p)))
+        .collect();
     let vg: Vec<VgRow> = ps.iter().flat_map(|&p| curves("qs", p, 40.0)).collect();
     let dir = tempfile::tempdir().unwrap();
     let run = RunInfo {
         provenance: vec![("program".into(), "pipeline test".into())],
+        mode_names: vec!["1B".into(), "1T".into()],
         ..RunInfo::new("sweep")
     };
     let html = std::fs::read_to_string(analytical::write(dir.path(), &run, &summary, &vg).unwrap())
         .unwrap();
     assert!(html.contains("<th scope=\"row\">program</th><td>pipeline test</td>"));
-    let summary_at = html.find("<summary>Flutter summary: 13 rows (full table: ").unwrap();
+    let summary_at = html
+        .find("<summary>Flutter summary: 13 rows (full table: ")
+        .unwrap();
     assert!(html.find("<h2 id=\"fig-3\">").unwrap() < summary_at);
     // The V-g figures show g and Hz by default; the sweep's titles name the extension.
     assert!(html.contains("damping g = 2ζ") && html.contains("frequency f (Hz)"));
     assert!(html.contains("qs: p = 60 %, semi-span 21.600 m"));
+    // The modes are named in the legends and the summary names the flutter mode.
+    let svg = std::fs::read_to_string(dir.path().join("vg_qs_p000.svg")).unwrap();
+    assert!(svg.contains("1B") && svg.contains("1T") && !svg.contains("mode 1"));
+    assert!(html.contains("<th>flutter mode</th>") && html.contains("<td>1T</td>"));
+}
+
+#[test]
+fn unnamed_modes_are_numbered_from_one() {
+    let summary = [state("qs", 0.0, 13.5)];
+    let vg = curves("qs", 0.0, 40.0);
+    let dir = tempfile::tempdir().unwrap();
+    analytical::write(dir.path(), &RunInfo::new("single"), &summary, &vg).unwrap();
+    let svg = std::fs::read_to_string(dir.path().join("vg_qs_p000.svg")).unwrap();
+    assert!(svg.contains("mode 1") && svg.contains("mode 2") && !svg.contains("mode 0"));
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    assert!(
+        html.contains("<td>mode 2</td>"),
+        "the summary names the flutter mode"
+    );
 }
 
 #[test]
@@ -225,10 +255,13 @@ fn a_typical_section_page_is_nondimensional() {
         },
         ..RunInfo::new("hodges_pierce")
     };
-    let html = std::fs::read_to_string(analytical::write(dir.path(), &run, &[s], &vg).unwrap())
-        .unwrap();
+    let html =
+        std::fs::read_to_string(analytical::write(dir.path(), &run, &[s], &vg).unwrap()).unwrap();
     for wrong in ["m/s", "semi-span", "span m", "Hz"] {
-        assert!(!html.contains(wrong), "a typical-section page says {wrong:?}");
+        assert!(
+            !html.contains(wrong),
+            "a typical-section page says {wrong:?}"
+        );
     }
     for right in [
         "<th>V_F/(bω_θ)</th>",

@@ -5,8 +5,8 @@
 
 use super::plot_check::{check, text_at_bottom};
 use pipeline::report::figures::{
-    Crossing, CrossingKind, DampingAxis, FrequencyUnit, ModeCurve, Units, VgPlot, VgPoint,
-    VgStyle, mode_look, render,
+    Crossing, CrossingKind, DampingAxis, FrequencyUnit, ModeCurve, Units, VgPlot, VgPoint, VgStyle,
+    mode_look, render,
 };
 
 /// Points of a mode over speeds 0, 1, …, 40 m/s with damping ratio ζ(v) and frequency f(v) Hz.
@@ -135,7 +135,11 @@ fn twelve_modes() -> VgPlot {
             let label = format!("mode {k}");
             match k {
                 0 => mode(&label, |v| 0.002 * v, |v| 1.0 + 0.01 * v),
-                1 => mode(&label, |v| 0.003 * v * (1.0 - v / 27.0), |v| 2.0 - 0.015 * v),
+                1 => mode(
+                    &label,
+                    |v| 0.003 * v * (1.0 - v / 27.0),
+                    |v| 2.0 - 0.015 * v,
+                ),
                 _ => {
                     let f = 10.0 * (k * k) as f64 / 4.0;
                     mode(&label, move |v| 0.01 + 1e-4 * v, move |_| f)
@@ -157,7 +161,11 @@ fn twelve_modes_have_twelve_looks_and_a_zoomed_frequency_axis() {
             ((c.0, c.1, c.2), m)
         })
         .collect();
-    assert_eq!(looks.len(), 12, "12 modes need 12 distinct (colour, marker) pairs");
+    assert_eq!(
+        looks.len(),
+        12,
+        "12 modes need 12 distinct (colour, marker) pairs"
+    );
     let labels: Vec<String> = (0..12).map(|k| format!("mode {k}")).collect();
     let mut want: Vec<&str> = labels.iter().map(String::as_str).collect();
     want.push("not drawn");
@@ -167,8 +175,14 @@ fn twelve_modes_have_twelve_looks_and_a_zoomed_frequency_axis() {
     for i in 0..8 {
         let (c, _) = mode_look(i);
         let hex = format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
-        assert!(r.svg.contains(&hex), "colour {hex} of mode {i} not in the SVG");
-        assert!(img.has_colour((c.0, c.1, c.2)), "colour {hex} not in the PNG");
+        assert!(
+            r.svg.contains(&hex),
+            "colour {hex} of mode {i} not in the SVG"
+        );
+        assert!(
+            img.has_colour((c.0, c.1, c.2)),
+            "colour {hex} not in the PNG"
+        );
     }
     // The frequency axis ends near 2 Hz: no tick at 50 or 100 Hz (the speeds end at 40 m/s),
     // and the ten upper modes are listed in the note under the plot with their frequencies.
@@ -203,12 +217,20 @@ fn real_roots_go_to_their_strip_not_the_damping_axis() {
     check(
         &r,
         "vg_real_roots",
-        &["real (overdamped) roots", "decaying", "growing", "V_F = 120.0 m/s"],
+        &[
+            "real (overdamped) roots",
+            "decaying",
+            "growing",
+            "V_F = 120.0 m/s",
+        ],
     );
     // The damping axis covers the oscillatory roots only (|g| < 0.2): no tick at g = ±1 or ±2
     // (the frequency ticks are tens of Hz).
     for t in ["-2", "-1", "1", "2"] {
-        assert!(!r.svg.contains(&tick(t)), "damping tick {t}: real roots set the axis");
+        assert!(
+            !r.svg.contains(&tick(t)),
+            "damping tick {t}: real roots set the axis"
+        );
     }
 }
 

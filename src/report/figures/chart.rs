@@ -107,7 +107,11 @@ pub(super) fn draw_series_lines<DB: DrawingBackend>(
         draw_clipped_line(chart, run, c)?;
     }
     let points: Vec<(f64, f64)> = match marks {
-        Marks::Isolated => runs.into_iter().filter(|r| r.len() == 1).flatten().collect(),
+        Marks::Isolated => runs
+            .into_iter()
+            .filter(|r| r.len() == 1)
+            .flatten()
+            .collect(),
         _ => runs.into_iter().flatten().collect(),
     };
     let marked: Vec<usize> = match marks {

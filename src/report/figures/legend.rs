@@ -61,7 +61,10 @@ pub(super) fn frame<DB: DrawingBackend>(
     let (top, rest) = root.split_vertically(title_strip());
     top.draw(&Text::new(
         title.to_string(),
-        ((top.dim_in_pixel().0 / 2) as i32, (title_strip() / 2) as i32),
+        (
+            (top.dim_in_pixel().0 / 2) as i32,
+            (title_strip() / 2) as i32,
+        ),
         font(size::TITLE).pos(Pos::new(HPos::Center, VPos::Center)),
     ))?;
     if legend.is_empty() {
@@ -183,9 +186,8 @@ fn draw_key<DB: DrawingBackend>(
     y: i32,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let (s, mid) = (sample(), x + sample() / 2);
-    let series = |c: RGBColor| {
-        PathElement::new(vec![(x, y), (x + s, y)], c.stroke_width(pt(line::SERIES)))
-    };
+    let series =
+        |c: RGBColor| PathElement::new(vec![(x, y), (x + s, y)], c.stroke_width(pt(line::SERIES)));
     let mark = pt(line::MARK);
     match key {
         Key::Line(c) => area.draw(&series(c)),
@@ -198,7 +200,10 @@ fn draw_key<DB: DrawingBackend>(
             let (dash, step) = (s / 5, s * 2 / 5);
             for k in 0..3 {
                 let x0 = x + k * step;
-                area.draw(&PathElement::new(vec![(x0, y), (x0 + dash + 2, y)], c.stroke_width(mark)))?;
+                area.draw(&PathElement::new(
+                    vec![(x0, y), (x0 + dash + 2, y)],
+                    c.stroke_width(mark),
+                ))?;
             }
             Ok(())
         }
@@ -206,7 +211,10 @@ fn draw_key<DB: DrawingBackend>(
         Key::Ring(c) => area.draw(&Circle::new((mid, y), ring_radius(), c.stroke_width(mark))),
         Key::SquareRing(c) => {
             let r = ring_radius();
-            area.draw(&Rectangle::new([(mid - r, y - r), (mid + r, y + r)], c.stroke_width(mark)))
+            area.draw(&Rectangle::new(
+                [(mid - r, y - r), (mid + r, y + r)],
+                c.stroke_width(mark),
+            ))
         }
         Key::Text => Ok(()),
     }

@@ -139,11 +139,7 @@ where
     CT::From: Clone + 'static,
 {
     let stroke = c.stroke_width(pt(line::MARK));
-    let fill = if m.open() {
-        WHITE.filled()
-    } else {
-        c.filled()
-    };
+    let fill = if m.open() { WHITE.filled() } else { c.filled() };
     match m.outline(r) {
         None => {
             area.draw(&(EmptyElement::at(at.clone()) + Circle::new((0, 0), r, fill)))?;

@@ -25,7 +25,6 @@ pub(super) const DIVERGENCE: RGBColor = RGBColor(150, 20, 40);
 /// The shaded morph phase (the palette's sky blue, drawn faint).
 pub(super) const MORPH_BAND: RGBColor = RGBColor(86, 180, 233);
 
-
 /// Colour of the `i`-th series (the palette repeats after [`COLOURS`]).
 pub(super) fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]

@@ -129,9 +129,12 @@ impl Units {
     pub fn frequency(self, unit: FrequencyUnit, f_hz: f64) -> f64 {
         let omega = std::f64::consts::TAU * f_hz;
         match (self, unit) {
-            (Units::Nondimensional {
-                omega_theta_rad_s, ..
-            }, _) => omega / omega_theta_rad_s,
+            (
+                Units::Nondimensional {
+                    omega_theta_rad_s, ..
+                },
+                _,
+            ) => omega / omega_theta_rad_s,
             (Units::Si, FrequencyUnit::Hz) => f_hz,
             (Units::Si, FrequencyUnit::RadPerS) => omega,
         }
@@ -223,10 +226,7 @@ mod tests {
             u.named_frequency(FrequencyUnit::Hz, "F", 11.144),
             "f_F = 11.14 Hz"
         );
-        assert_eq!(
-            u.frequency_value(FrequencyUnit::RadPerS, 1.0),
-            "6.28 rad/s"
-        );
+        assert_eq!(u.frequency_value(FrequencyUnit::RadPerS, 1.0), "6.28 rad/s");
         assert_eq!(u.speed_header("div"), "V_div m/s");
     }
 

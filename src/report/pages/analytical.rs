@@ -14,9 +14,18 @@ use crate::report::html::{self, ReportFigure, ReportPage, Table};
 use crate::results::summary::variants;
 use crate::results::{CsvFile, SummaryRow, VgRow};
 
-/// The legend label of tracked mode `m` (its index in `vg.csv` and `critical_mode`).
-fn mode_label(m: usize) -> String {
-    format!("mode {m}")
+/// The legend labels of `n` tracked modes (index `m` in `vg.csv` and `critical_mode`): the
+/// given `names` in order (e.g. "1B", "1T"), "mode m+1" for each mode without one.
+pub fn mode_labels(names: &[String], n: usize) -> Vec<String> {
+    (0..n).map(|m| mode_label(names, m)).collect()
+}
+
+/// The label of mode `m`: its name in `names`, or "mode m+1".
+fn mode_label(names: &[String], m: usize) -> String {
+    match names.get(m) {
+        Some(name) if !name.trim().is_empty() => name.clone(),
+        _ => format!("mode {}", m + 1),
+    }
 }
 
 /// The title of a state's V-g figure: the variant, and for a sweep its extension, for SI
@@ -36,13 +45,23 @@ fn state_title(s: &SummaryRow, units: Units, sweep: bool) -> String {
 }
 
 /// The V-g / V-f figure of one state, from its `vg.csv` rows and its summary row (the flutter
-/// point of the summary is its one crossing); `sweep` says whether the run has several
-/// states per variant (then the title names the extension).
-pub fn vg_figure(summary: &SummaryRow, vg: &[&VgRow], style: VgStyle, sweep: bool) -> VgPlot {
+/// point of the summary is its one crossing); `names` are the modes' labels (see
+/// [`mode_labels`]); `sweep` says whether the run has several states per variant (then the
+/// title names the extension).
+pub fn vg_figure(
+    summary: &SummaryRow,
+    vg: &[&VgRow],
+    names: &[String],
+    style: VgStyle,
+    sweep: bool,
+) -> VgPlot {
     let n_modes = vg.iter().map(|r| r.mode + 1).max().unwrap_or(0);
-    let modes = (0..n_modes)
-        .map(|m| ModeCurve {
-            label: mode_label(m),
+    let labels = mode_labels(names, n_modes);
+    let modes = labels
+        .into_iter()
+        .enumerate()
+        .map(|(m, label)| ModeCurve {
+            label,
             points: vg
                 .iter()
                 .filter(|pt| pt.mode == m)
@@ -106,6 +125,7 @@ pub fn summary_table(rows: &[SummaryRow], run: &RunInfo<'_>, sweep: bool) -> Tab
     heads.extend([
         u.speed_header("F"),
         u.frequency_header(f, "F"),
+        "flutter mode".into(),
         u.speed_header("div"),
         "ΔV_F %".into(),
     ]);
@@ -120,6 +140,8 @@ pub fn summary_table(rows: &[SummaryRow], run: &RunInfo<'_>, sweep: bool) -> Tab
         row.extend([
             speed(r.flutter_speed_m_s),
             cell(r.flutter_frequency_hz.map(|x| u.frequency(f, x))),
+            r.critical_mode
+                .map_or("–".into(), |m| mode_label(&run.mode_names, m)),
             speed(r.divergence_speed_m_s),
             r.change_from_baseline_pct
                 .map_or("–".into(), |x| format!("{x:.2}")),
@@ -196,7 +218,7 @@ pub fn write(
             .filter(|r| r.variant == s.variant && r.p == s.p)
             .collect();
         let stem = format!("vg_{}_p{:03.0}", s.variant, 100.0 * s.p);
-        let plot = vg_figure(s, &rows, style, sweep);
+        let plot = vg_figure(s, &rows, &run.mode_names, style, sweep);
         let fig = figures::render_to(&plot, dir, &stem)?;
         figures.push(ReportFigure::from_rendered(
             format!("V-g and V-f: {}", plot.title),
@@ -265,8 +287,14 @@ mod tests {
         assert_eq!(t.headers[..4], ["variant", "p", "semi-span m", "V_F m/s"]);
         assert_eq!(t.rows[1][2], "20.250");
         assert_eq!(t.source.as_deref(), Some("flutter_summary.csv"));
-        assert_eq!(state_title(&rows[1], si.units, true), "qs: p = 50 %, semi-span 20.250 m");
-        assert_eq!(state_title(&rows[0], si.units, false), "qs: semi-span 13.500 m");
+        assert_eq!(
+            state_title(&rows[1], si.units, true),
+            "qs: p = 50 %, semi-span 20.250 m"
+        );
+        assert_eq!(
+            state_title(&rows[0], si.units, false),
+            "qs: semi-span 13.500 m"
+        );
         // A typical section with b·ω_θ = 2·5 m/s: no extension, no span, V/(bω_θ).
         let section = RunInfo {
             units: Units::Nondimensional {
@@ -278,12 +306,30 @@ mod tests {
         let t = summary_table(&rows[..1], &section, false);
         assert_eq!(
             t.headers,
-            ["variant", "V_F/(bω_θ)", "ω_F/ω_θ", "V_div/(bω_θ)", "ΔV_F %"]
+            [
+                "variant",
+                "V_F/(bω_θ)",
+                "ω_F/ω_θ",
+                "flutter mode",
+                "V_div/(bω_θ)",
+                "ΔV_F %"
+            ]
         );
         // 27 m/s / 10 m/s = 2.7; ω/ω_θ = 2π·1.2/5.
         assert_eq!(t.rows[0][1], "2.700");
-        assert_eq!(t.rows[0][2], format!("{:.3}", std::f64::consts::TAU * 1.2 / 5.0));
+        assert_eq!(
+            t.rows[0][2],
+            format!("{:.3}", std::f64::consts::TAU * 1.2 / 5.0)
+        );
+        assert_eq!(t.rows[0][3], "mode 2");
         assert_eq!(state_title(&rows[0], section.units, false), "qs");
+    }
+
+    #[test]
+    fn mode_labels_default_to_one_based_numbers() {
+        assert_eq!(mode_labels(&[], 3), ["mode 1", "mode 2", "mode 3"]);
+        let names = ["1B".to_string(), String::new()];
+        assert_eq!(mode_labels(&names, 3), ["1B", "mode 2", "mode 3"]);
     }
 
     #[test]
@@ -291,9 +337,18 @@ mod tests {
         let s = state("qs", 0.0);
         let vg = curve("qs", 0.0);
         let rows: Vec<&VgRow> = vg.iter().collect();
-        let plot = vg_figure(&s, &rows, VgStyle::default(), false);
+        let plot = vg_figure(&s, &rows, &[], VgStyle::default(), false);
         assert_eq!(plot.modes.len(), 2);
-        assert_eq!(plot.modes[1].label, "mode 1");
+        assert_eq!(plot.modes[1].label, "mode 2");
+        let named = vg_figure(
+            &s,
+            &rows,
+            &["1B".into(), "1T".into()],
+            VgStyle::default(),
+            false,
+        );
+        assert_eq!(named.modes[0].label, "1B");
+        assert_eq!(named.modes[1].label, "1T");
         assert_eq!(plot.crossings.len(), 1);
         assert_eq!(plot.crossings[0].kind, CrossingKind::Onset);
         assert_eq!(plot.crossings[0].mode, Some(1));

@@ -29,10 +29,13 @@ pub struct RunInfo<'a> {
     pub damping: DampingAxis,
     /// Frequencies in figures and tables: Hz (default) or rad/s.
     pub frequency: FrequencyUnit,
+    /// Names of the tracked modes by index (e.g. "1B", "1T", "2B"), in legends and tables;
+    /// a mode without one is "mode 1", "mode 2", … (1-based).
+    pub mode_names: Vec<String>,
 }
 
 impl<'a> RunInfo<'a> {
-    /// A run named `name` with no description or provenance, SI units, g and Hz.
+    /// A run named `name` with no description, provenance or mode names, SI units, g and Hz.
     pub fn new(name: &'a str) -> Self {
         Self {
             name,
@@ -41,6 +44,7 @@ impl<'a> RunInfo<'a> {
             units: Units::Si,
             damping: DampingAxis::G,
             frequency: FrequencyUnit::Hz,
+            mode_names: Vec::new(),
         }
     }
 

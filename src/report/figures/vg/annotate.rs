@@ -80,7 +80,11 @@ fn place_labels<DB: DrawingBackend>(
         let (ax, ay) = chart.backend_coord(at);
         let (w, h) = area.estimate_text_size(text, &style)?;
         let (w, h) = (w as i32, h as i32);
-        let x0 = if ax + gap + w <= px.end { ax + gap } else { ax - gap - w };
+        let x0 = if ax + gap + w <= px.end {
+            ax + gap
+        } else {
+            ax - gap - w
+        };
         let free = |row: i32| {
             !placed
                 .iter()
@@ -146,7 +150,11 @@ pub(super) fn damping<DB: DrawingBackend>(
     if let Some(v) = plot.divergence_speed {
         let (_, yr) = ranges(chart);
         let top = yr.end - 0.04 * (yr.end - yr.start);
-        place_labels(chart, &[((u.speed(v), top), u.named_speed("div", v))], DIVERGENCE)?;
+        place_labels(
+            chart,
+            &[((u.speed(v), top), u.named_speed("div", v))],
+            DIVERGENCE,
+        )?;
     }
     Ok(())
 }

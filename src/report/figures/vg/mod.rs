@@ -44,6 +44,10 @@ pub struct VgPoint {
     pub converged: bool,
 }
 
+/// How far the damping axis reaches on the stable side, at most, as a multiple of the depth
+/// of its unstable side.
+const STABLE_SIDE: f64 = 3.0;
+
 /// |ζ| above which a root counts as real: Im(p)/|p| = √(1 − ζ²) < 1.5·10⁻³.
 const REAL_ROOT_ZETA: f64 = 1.0 - 1e-6;
 
@@ -176,10 +180,41 @@ impl VgPlot {
         .unwrap_or(0.0..1.0)
     }
 
-    /// Damping axis: the oscillatory roots only, with zero.
+    /// Damping axis: the oscillatory roots only, with zero; when some damping is negative,
+    /// the stable side reaches at most [`STABLE_SIDE`] times as far as the unstable one (a
+    /// heavily damped mode would crush the crossings into the zero line; its curve leaves
+    /// the top of the panel instead).
     fn damping_range(shown: &[Vec<Shown>]) -> Range<f64> {
-        let osc = shown.iter().flatten().filter(|p| !p.real);
-        padded_range(osc.map(|p| p.damping), 0.06, Some(0.0)).unwrap_or(-1.0..1.0)
+        let osc: Vec<f64> = shown
+            .iter()
+            .flatten()
+            .filter(|p| !p.real)
+            .map(|p| p.damping)
+            .collect();
+        let lowest = osc.iter().copied().fold(0.0, f64::min);
+        let cap = if lowest < 0.0 {
+            -STABLE_SIDE * lowest
+        } else {
+            f64::INFINITY
+        };
+        let capped = osc.into_iter().map(|d| d.min(cap));
+        padded_range(capped, 0.06, Some(0.0)).unwrap_or(-1.0..1.0)
+    }
+
+    /// `shown` without the modes above the zoomed frequency axis (they are listed in the
+    /// note and drawn in neither panel); indices, hence colours, unchanged.
+    fn drawn(shown: &[Vec<Shown>], zoom: &zoom::Zoom) -> Vec<Vec<Shown>> {
+        shown
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                if zoom.above.iter().any(|a| a.0 == i) {
+                    Vec::new()
+                } else {
+                    m.clone()
+                }
+            })
+            .collect()
     }
 
     /// Legend: the modes, then the markers that appear.
@@ -221,7 +256,12 @@ impl Figure for VgPlot {
     }
 
     fn validate(&self) -> Result<(), PlotError> {
-        if self.modes.iter().flat_map(|m| &m.points).all(|p| !p.is_finite()) {
+        if self
+            .modes
+            .iter()
+            .flat_map(|m| &m.points)
+            .all(|p| !p.is_finite())
+        {
             return Err(PlotError::NoData {
                 figure: Self::NAME,
                 what: format!("the {} mode curve(s)", self.modes.len()),
@@ -250,6 +290,8 @@ impl Figure for VgPlot {
         let shown = self.shown();
         let zoom = zoom::frequency_zoom(self, &shown);
         let body = frame(root, &self.title, &self.keys(&shown)).map_err(e)?;
+        let xr = self.speed_range(&shown);
+        let shown = Self::drawn(&shown, &zoom);
         let note = zoom.note(self);
         let (w, h) = body.dim_in_pixel();
         let note_h = if note.is_empty() {
@@ -263,7 +305,6 @@ impl Figure for VgPlot {
         let panel_h = (h - note_h - strip_h) / 2;
         let (upper, rest) = body.split_vertically(panel_h);
         let (strip, lower) = rest.split_vertically(strip_h);
-        let xr = self.speed_range(&shown);
 
         let yr = Self::damping_range(&shown);
         let caption = "(a) damping";
@@ -321,6 +362,30 @@ mod tests {
         // g = 2ζ of the two oscillatory points, ±0.1, padded by 6 %; the real root (g = 2) is
         // not on the axis.
         let r = VgPlot::damping_range(&plot.shown());
-        assert!((r.start + 0.112).abs() < 1e-9 && (r.end - 0.112).abs() < 1e-9, "{r:?}");
+        assert!(
+            (r.start + 0.112).abs() < 1e-9 && (r.end - 0.112).abs() < 1e-9,
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn a_heavily_damped_mode_does_not_crush_the_crossing() {
+        // g from −0.2 to 1.8 (the Goland wing's bending mode): the stable side is cut at
+        // 3 × 0.2 = 0.6, padded by 6 % of the 0.8 span.
+        let plot = VgPlot {
+            title: String::new(),
+            modes: vec![ModeCurve {
+                label: "m".into(),
+                points: vec![point(-0.1, 2.0), point(0.9, 1.0)],
+            }],
+            crossings: Vec::new(),
+            divergence_speed: None,
+            style: VgStyle::default(),
+        };
+        let r = VgPlot::damping_range(&plot.shown());
+        assert!(
+            (r.start + 0.248).abs() < 1e-9 && (r.end - 0.648).abs() < 1e-9,
+            "{r:?}"
+        );
     }
 }

@@ -44,9 +44,7 @@ fn runs(
 /// The points of `m` that carry a marker among those that pass `keep`: every few of mode `i`,
 /// and every point without a neighbour that passes (it has no line to show it).
 fn marked(m: &[Shown], i: usize, keep: impl Fn(&Shown) -> bool) -> Vec<usize> {
-    let lonely = |k: usize| {
-        (k == 0 || !keep(&m[k - 1])) && m.get(k + 1).is_none_or(|n| !keep(n))
-    };
+    let lonely = |k: usize| (k == 0 || !keep(&m[k - 1])) && m.get(k + 1).is_none_or(|n| !keep(n));
     let mut ks: Vec<usize> = marker_indices(m.len(), i)
         .chain((0..m.len()).filter(|&k| lonely(k)))
         .filter(|&k| keep(&m[k]))
@@ -175,7 +173,12 @@ pub(super) fn real_roots<DB: DrawingBackend>(
         }
     }
     if let Some(v) = plot.divergence_speed {
-        draw_vline(&mut chart, plot.style.units.speed(v), &(-2.0..2.0), DIVERGENCE)?;
+        draw_vline(
+            &mut chart,
+            plot.style.units.speed(v),
+            &(-2.0..2.0),
+            DIVERGENCE,
+        )?;
     }
     lane_labels(&area, &chart)
 }
@@ -221,9 +224,14 @@ mod tests {
     fn lonely_points_get_a_marker() {
         // 40 points (a marker every 4th), real at 2 alone and from 30 on: the lone point is
         // marked besides the stride's.
-        let m: Vec<Shown> = (0..40).map(|k| point(k as f64, k == 2 || k >= 30)).collect();
+        let m: Vec<Shown> = (0..40)
+            .map(|k| point(k as f64, k == 2 || k >= 30))
+            .collect();
         assert_eq!(marked(&m, 0, |p| p.real), vec![2, 32, 36]);
-        assert_eq!(marked(&m, 0, |p| !p.real), (0..30).step_by(4).collect::<Vec<_>>());
+        assert_eq!(
+            marked(&m, 0, |p| !p.real),
+            (0..30).step_by(4).collect::<Vec<_>>()
+        );
     }
 
     #[test]
