@@ -275,3 +275,29 @@ fn a_typical_section_page_is_nondimensional() {
         assert!(html.contains(right), "page lacks {right:?}");
     }
 }
+
+#[test]
+fn a_hump_mode_shows_every_crossing() {
+    // Mode 2's damping ζ = −10⁻⁴ (V − 15.7)(V − 18.2)(V − 20.0) over 10-25 m/s: unstable from
+    // 15.7 to 18.2 m/s and again from 20.0 m/s; the summary reports the first onset. The
+    // curves' 1.25 m/s steps place the re-stabilisation at 18.25 m/s by linear interpolation.
+    let mut rows = curves("qs", 0.0, 25.0);
+    for r in rows.iter_mut().filter(|r| r.mode == 1) {
+        let v = r.speed_m_s;
+        r.damping = -1e-4 * (v - 15.7) * (v - 18.2) * (v - 20.0);
+    }
+    let mut s = state("qs", 0.0, 13.5);
+    s.flutter_speed_m_s = Some(15.7);
+    s.divergence_speed_m_s = None;
+    let dir = tempfile::tempdir().unwrap();
+    analytical::write(dir.path(), &RunInfo::new("hump"), &[s], &rows).unwrap();
+    let svg = std::fs::read_to_string(dir.path().join("vg_qs_p000.svg")).unwrap();
+    for text in [
+        "flutter 15.7 m/s",
+        "stable again 18.",
+        "onset 20.0 m/s",
+        "V_F = 15.7 m/s",
+    ] {
+        assert!(svg.contains(text), "the V-g plot lacks {text:?}");
+    }
+}

@@ -66,4 +66,6 @@ pub use render::{Figure, Rendered, render, render_to};
 pub use series::{Series, finite_runs, percent_change};
 pub use span_sweep::SpanSweepPlot;
 pub use units::{DampingAxis, FrequencyUnit, Units, significant};
-pub use vg::{Crossing, CrossingKind, ModeCurve, VgPlot, VgPoint, VgStyle, mode_look};
+pub use vg::{
+    Crossing, CrossingKind, ModeCurve, VgPlot, VgPoint, VgStyle, curve_crossings, mode_look,
+};

@@ -8,7 +8,7 @@ use super::{RunInfo, cell};
 use crate::report::ReportError;
 use crate::report::figures::{
     self, Crossing, CrossingKind, DampingAxis, ModeCurve, Series, SpanSweepPlot, Units, VgPlot,
-    VgPoint, VgStyle,
+    VgPoint, VgStyle, curve_crossings,
 };
 use crate::report::html::{self, ReportFigure, ReportPage, Table};
 use crate::results::summary::variants;
@@ -44,8 +44,8 @@ fn state_title(s: &SummaryRow, units: Units, sweep: bool) -> String {
     }
 }
 
-/// The V-g / V-f figure of one state, from its `vg.csv` rows and its summary row (the flutter
-/// point of the summary is its one crossing); `names` are the modes' labels (see
+/// The V-g / V-f figure of one state, from its `vg.csv` rows and its summary row: every
+/// damping crossing of the curves, the first onset at the summary's flutter point; `names` are the modes' labels (see
 /// [`mode_labels`]); `sweep` says whether the run has several states per variant (then the
 /// title names the extension).
 pub fn vg_figure(
@@ -57,7 +57,7 @@ pub fn vg_figure(
 ) -> VgPlot {
     let n_modes = vg.iter().map(|r| r.mode + 1).max().unwrap_or(0);
     let labels = mode_labels(names, n_modes);
-    let modes = labels
+    let modes: Vec<ModeCurve> = labels
         .into_iter()
         .enumerate()
         .map(|(m, label)| ModeCurve {
@@ -83,13 +83,37 @@ pub fn vg_figure(
             kind: CrossingKind::Onset,
             mode: summary.critical_mode.filter(|&m| m < n_modes),
         });
+    let crossings = with_flutter_point(curve_crossings(&modes), flutter);
     VgPlot {
         title: state_title(summary, style.units, sweep),
         modes,
-        crossings: flutter.into_iter().collect(),
+        crossings,
         divergence_speed: summary.divergence_speed_m_s,
         style,
     }
+}
+
+/// The crossings found on the curves with the solver's refined flutter point in place of the
+/// curve's onset of the same mode nearest to it (added if the curves show none).
+fn with_flutter_point(mut crossings: Vec<Crossing>, flutter: Option<Crossing>) -> Vec<Crossing> {
+    let Some(f) = flutter else {
+        return crossings;
+    };
+    let same = crossings
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.kind == CrossingKind::Onset && (f.mode.is_none() || c.mode == f.mode))
+        .min_by(|a, b| {
+            (a.1.speed - f.speed)
+                .abs()
+                .total_cmp(&(b.1.speed - f.speed).abs())
+        })
+        .map(|(i, _)| i);
+    match same {
+        Some(i) => crossings[i] = f,
+        None => crossings.push(f),
+    }
+    crossings
 }
 
 /// Flutter speed against span extension, one series per variant (the paper's Fig 4b).
@@ -333,13 +357,18 @@ mod tests {
     }
 
     #[test]
-    fn the_flutter_point_is_the_figures_crossing() {
+    fn the_flutter_point_is_the_figures_first_onset() {
         let s = state("qs", 0.0);
         let vg = curve("qs", 0.0);
         let rows: Vec<&VgRow> = vg.iter().collect();
         let plot = vg_figure(&s, &rows, &[], VgStyle::default(), false);
         assert_eq!(plot.modes.len(), 2);
         assert_eq!(plot.modes[1].label, "mode 2");
+        assert_eq!(plot.modes[0].points[0].zeta, vg[0].damping);
+        // Both modes reach ζ = 0 at 40 m/s; mode 1's onset is the summary's 27 m/s.
+        let onsets: Vec<(f64, Option<usize>)> =
+            plot.crossings.iter().map(|c| (c.speed, c.mode)).collect();
+        assert_eq!(onsets, [(40.0, Some(0)), (27.0, Some(1))]);
         let named = vg_figure(
             &s,
             &rows,
@@ -349,10 +378,27 @@ mod tests {
         );
         assert_eq!(named.modes[0].label, "1B");
         assert_eq!(named.modes[1].label, "1T");
-        assert_eq!(plot.crossings.len(), 1);
-        assert_eq!(plot.crossings[0].kind, CrossingKind::Onset);
-        assert_eq!(plot.crossings[0].mode, Some(1));
-        assert_eq!(plot.modes[0].points[0].zeta, vg[0].damping);
+    }
+
+    #[test]
+    fn a_hump_keeps_its_restabilisation_and_second_onset() {
+        let onset = |speed, mode| Crossing {
+            speed,
+            freq_hz: 1.4,
+            kind: CrossingKind::Onset,
+            mode: Some(mode),
+        };
+        let restab = Crossing {
+            kind: CrossingKind::Restabilisation,
+            ..onset(18.2, 1)
+        };
+        let found = vec![onset(15.6, 1), restab, onset(20.1, 1)];
+        let merged = with_flutter_point(found.clone(), Some(onset(15.7, 1)));
+        assert_eq!(merged, [onset(15.7, 1), restab, onset(20.1, 1)]);
+        // No onset of the critical mode on the curves: the flutter point is added.
+        let merged = with_flutter_point(vec![restab], Some(onset(15.7, 1)));
+        assert_eq!(merged.len(), 2);
+        assert_eq!(with_flutter_point(found.clone(), None), found);
     }
 
     #[test]

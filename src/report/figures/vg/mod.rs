@@ -13,6 +13,7 @@
 //!   with their values.
 
 mod annotate;
+mod crossings;
 mod panels;
 mod zoom;
 
@@ -30,6 +31,8 @@ use super::marker::{Marker, look};
 use super::print::{inches, pt};
 use super::units::{DampingAxis, FrequencyUnit, Units};
 use super::{Figure, PlotError};
+
+pub use crossings::curve_crossings;
 
 /// One p-k solution point of a tracked mode.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -217,12 +220,14 @@ impl VgPlot {
             .collect()
     }
 
-    /// Legend: the modes, then the markers that appear.
-    fn keys(&self, shown: &[Vec<Shown>]) -> Vec<(String, Key)> {
+    /// Legend: the modes drawn (those above the frequency axis are in the note), then the
+    /// markers that appear.
+    fn keys(&self, shown: &[Vec<Shown>], zoom: &zoom::Zoom) -> Vec<(String, Key)> {
         let mut keys: Vec<(String, Key)> = self
             .modes
             .iter()
             .enumerate()
+            .filter(|(i, _)| !zoom.above.iter().any(|a| a.0 == *i))
             .map(|(i, m)| {
                 let (c, mk) = mode_look(i);
                 (m.label.clone(), Key::LineMarker(c, mk))
@@ -289,9 +294,9 @@ impl Figure for VgPlot {
         let e = |e| draw_error(Self::NAME, e);
         let shown = self.shown();
         let zoom = zoom::frequency_zoom(self, &shown);
-        let body = frame(root, &self.title, &self.keys(&shown)).map_err(e)?;
         let xr = self.speed_range(&shown);
         let shown = Self::drawn(&shown, &zoom);
+        let body = frame(root, &self.title, &self.keys(&shown, &zoom)).map_err(e)?;
         let note = zoom.note(self);
         let (w, h) = body.dim_in_pixel();
         let note_h = if note.is_empty() {
