@@ -6,7 +6,9 @@ use serde_json::Value;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::report::pages::{self, RunInfo};
 use crate::results::{FlutterTimeRow, ForceRow, SummaryRow, VgRow};
+use crate::spec::AeroBackend;
 
+use super::provenance::provenance;
 use super::{Env, failed, inputs_under, read_csv};
 
 /// The `report` stage of an analytical or a CFD pipeline.
@@ -40,10 +42,34 @@ impl<'a> Report<'a> {
         Report { env, cfd: true }
     }
 
-    fn info(&self) -> RunInfo<'a> {
+    /// What the pages say about the run: name, description, where the results came from,
+    /// and nondimensional units for a typical section (its speeds are V/(bω_θ)).
+    fn info(&self, ctx: &StageContext) -> RunInfo<'a> {
+        use crate::pipeline::setup::Structure;
+        use crate::report::figures::Units;
+        let setup = self.env.setup;
+        let units = match &setup.flutter.structure {
+            Structure::TypicalSection(t) => Units::Nondimensional {
+                semi_chord_m: t.semichord,
+                omega_theta_rad_s: t.omega_theta,
+            },
+            _ => Units::Si,
+        };
+        let slope_source = match setup.cfd.as_ref().map(|c| (c.backend, &c.recording.dir)) {
+            Some((AeroBackend::Canned, dir)) => format!(
+                "recording {}",
+                dir.file_name()
+                    .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+            ),
+            Some((AeroBackend::Stub, _)) => "stub (synthetic lift)".into(),
+            _ => "CFD".into(),
+        };
         RunInfo {
-            name: &self.env.setup.name,
-            description: self.env.setup.description.as_deref(),
+            description: setup.description.as_deref(),
+            slope_source,
+            provenance: provenance(&self.env, ctx).lines(),
+            units,
+            ..RunInfo::new(&setup.name)
         }
     }
 }
@@ -69,23 +95,18 @@ impl Stage for Report<'_> {
             },
         )
     }
-    fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let dir = self.env.results_dir();
+        let info = self.info(ctx);
         let page = if self.cfd {
             let cfd = self.env.cfd()?;
             let forces: Vec<ForceRow> = read_csv(&dir.join("forces.csv"))?;
             let flutter: Vec<FlutterTimeRow> = read_csv(&dir.join("flutter_vs_time.csv"))?;
-            pages::cfd::write(
-                &dir,
-                self.info(),
-                cfd.inputs.morph.duration,
-                &forces,
-                &flutter,
-            )
+            pages::cfd::write(&dir, &info, cfd.inputs.morph.duration, &forces, &flutter)
         } else {
             let summary: Vec<SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
             let vg: Vec<VgRow> = read_csv(&dir.join("vg.csv"))?;
-            pages::analytical::write(&dir, self.info(), &summary, &vg)
+            pages::analytical::write(&dir, &info, &summary, &vg)
         }
         .map_err(failed)?;
         let rel = page

@@ -1,5 +1,5 @@
 //! The report of a CFD run: lift on the morphing wing (the paper's Fig 6) from the rows of
-//! `forces.csv`, flutter speed against time (Fig 7) from `flutter_vs_time.csv`, and a table of
+//! `forces.csv`, flutter speed against time (Fig 7) from `flutter_vs_time.csv`, then a table of
 //! the start and end of each phase.
 
 use std::path::{Path, PathBuf};
@@ -9,7 +9,7 @@ use crate::physics::morph::Phase;
 use crate::report::ReportError;
 use crate::report::figures::{self, FlutterTimePlot, LiftPlot, Series};
 use crate::report::html::{self, ReportFigure, ReportPage, Table};
-use crate::results::{FlutterTimeRow, ForceRow};
+use crate::results::{CsvFile, FlutterTimeRow, ForceRow};
 
 /// Fig 6: the raw lift against semi-span during the morph and against time after it.
 pub fn lift_figure(name: &str, forces: &[ForceRow]) -> LiftPlot {
@@ -32,6 +32,7 @@ pub fn lift_figure(name: &str, forces: &[ForceRow]) -> LiftPlot {
 /// aerodynamic variant (named in the legend when there are several).
 pub fn flutter_time_figure(
     name: &str,
+    slope_source: &str,
     morph_end_s: f64,
     flutter: &[FlutterTimeRow],
 ) -> FlutterTimePlot {
@@ -47,9 +48,8 @@ pub fn flutter_time_figure(
             label,
             points: mine.iter().map(|r| (r.time_s, f(r))).collect(),
         };
-        series.push(one(label("CFD lift-curve slope"), |r| {
-            r.flutter_speed_cfd_m_s
-        }));
+        let cfd = format!("lift-curve slope from {slope_source}");
+        series.push(one(label(&cfd), |r| r.flutter_speed_cfd_m_s));
         series.push(one(label("thin-airfoil slope 2π"), |r| {
             r.flutter_speed_thin_airfoil_m_s
         }));
@@ -97,7 +97,7 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
     };
     let end_of_morph = flutter.iter().rfind(|r| r.phase == Phase::Morph);
     Table {
-        caption: Some("Flutter during and after the morph (all rows: flutter_vs_time.csv)".into()),
+        caption: Some("Flutter during and after the morph".into()),
         headers: headers(&[
             "",
             "t s",
@@ -115,6 +115,7 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
         .into_iter()
         .flatten()
         .collect(),
+        source: Some(FlutterTimeRow::FILE.into()),
     }
 }
 
@@ -122,17 +123,18 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
 /// page's path. `morph_end_s` is the end of the morph, s.
 pub fn write(
     dir: &Path,
-    run: RunInfo<'_>,
+    run: &RunInfo<'_>,
     morph_end_s: f64,
     forces: &[ForceRow],
     flutter: &[FlutterTimeRow],
 ) -> Result<PathBuf, ReportError> {
     let lift = figures::render_to(&lift_figure(run.name, forces), dir, "lift")?;
-    let fvt = flutter_time_figure(run.name, morph_end_s, flutter);
+    let fvt = flutter_time_figure(run.name, &run.slope_source, morph_end_s, flutter);
     let fvt = figures::render_to(&fvt, dir, "flutter_vs_time")?;
     let page = ReportPage {
         title: format!("{}: flutter of the morphing wing", run.name),
         notes: run.notes(),
+        provenance: run.provenance.clone(),
         tables: vec![phase_table(flutter)],
         figures: vec![
             ReportFigure::from_rendered(
