@@ -17,6 +17,8 @@
 //!   (`matrix.rs`) and the spanwise integrals of the strip aerodynamics;
 //! - [`normal_modes`] (`normal_modes.rs`, through a Cholesky factor) and the [`Damping`]
 //!   (`damping.rs`) complete the [`ModalModel`] (`modal.rs`) the flutter solver takes;
+//! - [`mode_names`] (`mode_names.rs`) names the in-vacuo modes "1B", "1T", … from where their
+//!   strain energy sits;
 //! - the [`TypicalSection`] (`typical_section.rs`) gives a 2-DOF modal model directly.
 //!
 //! Every input error is a [`StructureError`] (`error.rs`).
@@ -28,6 +30,7 @@ mod damping;
 mod error;
 mod matrix;
 mod modal;
+mod mode_names;
 mod mode_shapes;
 mod normal_modes;
 mod quadrature;
@@ -42,6 +45,7 @@ pub use damping::Damping;
 pub use error::StructureError;
 pub use matrix::Matrix;
 pub use modal::ModalModel;
+pub use mode_names::{ModeName, Motion, bending_share, mode_names};
 pub use mode_shapes::{ModeFamily, ModeSet, clamped_free_root};
 pub use normal_modes::normal_modes;
 pub use quadrature::gauss_legendre;
