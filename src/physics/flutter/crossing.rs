@@ -1,16 +1,17 @@
-//! Flutter crossings: the speed where an oscillatory mode's damping changes sign, refined on the
-//! p-k solution itself.
+//! Damping crossings: the speeds where an oscillatory mode's damping changes sign (onsets and
+//! re-stabilisations), refined on the p-k solution itself.
 
 use faer::c64;
 
 use super::error::FlutterError;
-use super::results::Crossing;
+use super::results::{Crossing, CrossingKind};
 use super::system::{System, Work};
 use super::tracks::{ModeIo, Root, Track};
 use crate::physics::aero::Aerodynamics;
 
-/// Flutter crossings: each mode's first change from positive to non-positive damping while
-/// oscillatory, refined; sorted by ascending speed. `slopes` are the modes' last dp/dk.
+/// Every crossing of every mode: a change from positive to non-positive damping (onset) or
+/// back (re-stabilisation) between two speeds where the mode is oscillatory, refined; sorted by
+/// ascending speed. `slopes` are the modes' last dp/dk (each refinement starts from them).
 pub(super) fn find_crossings<A: Aerodynamics>(
     sys: &System<A>,
     tracks: &[Track],
@@ -22,35 +23,51 @@ pub(super) fn find_crossings<A: Aerodynamics>(
     for (r, track) in tracks.iter().enumerate() {
         for j in 1..speeds.len() {
             let (lo, hi) = (&track.roots[j - 1], &track.roots[j]);
-            let oscillatory = lo.p.im > 0.0 && hi.p.im > 0.0;
-            if oscillatory && lo.damping() > 0.0 && hi.damping() <= 0.0 {
-                let mut slope = slopes[r];
-                let c = refine_crossing(
-                    sys,
-                    r,
-                    (speeds[j - 1], lo, track.vector(j - 1)),
-                    (speeds[j], hi),
-                    &mut slope,
-                    w,
-                )?;
-                crossings.push(c);
-                break;
-            }
+            let Some(kind) = crossing_kind(lo, hi) else {
+                continue;
+            };
+            let mut slope = slopes[r];
+            let (speed, root) = refine_crossing(
+                sys,
+                (speeds[j - 1], lo, track.vector(j - 1)),
+                (speeds[j], hi),
+                &mut slope,
+                w,
+            )?;
+            crossings.push(Crossing {
+                speed,
+                frequency_rad_s: root.p.im,
+                k: root.k,
+                mode: r,
+                kind,
+            });
         }
     }
     crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
     Ok(crossings)
 }
 
-// Illinois (modified regula falsi) on ζ(V) = 0 of one mode, each evaluation a p-k solution.
+/// The crossing between two successive roots of one mode, if both are oscillatory and the
+/// damping changes sign (ζ ≤ 0 counts as unstable).
+fn crossing_kind(lo: &Root, hi: &Root) -> Option<CrossingKind> {
+    let oscillatory = lo.p.im > 0.0 && hi.p.im > 0.0;
+    let (a, b) = (lo.damping() > 0.0, hi.damping() > 0.0);
+    match (oscillatory, a, b) {
+        (true, true, false) => Some(CrossingKind::Onset),
+        (true, false, true) => Some(CrossingKind::Restabilisation),
+        _ => None,
+    }
+}
+
+// Illinois (modified regula falsi) on ζ(V) = 0 of one mode, each evaluation a p-k solution;
+// the speed found and the root there.
 fn refine_crossing<A: Aerodynamics>(
     sys: &System<A>,
-    mode: usize,
     lo: (f64, &Root, &[c64]),
     hi: (f64, &Root),
     slope: &mut Option<c64>,
     w: &mut Work<A>,
-) -> Result<Crossing, FlutterError> {
+) -> Result<(f64, Root), FlutterError> {
     let (va, ra, vec_a) = lo;
     let (vb, rb) = hi;
     let (mut a, mut fa) = (va, ra.damping());
@@ -93,10 +110,5 @@ fn refine_crossing<A: Aerodynamics>(
             break;
         }
     }
-    Ok(Crossing {
-        speed: best_v,
-        frequency_rad_s: best.p.im,
-        k: best.k,
-        mode,
-    })
+    Ok((best_v, best))
 }

@@ -38,7 +38,7 @@
 //! - `continuation.rs`: the root of one mode at a new speed (first speed included), which tries
 //!   `inverse_iteration.rs`, then `newton.rs`, then falls back to `eigen.rs` (the full
 //!   eigen-solution); `k_iteration.rs`: the k updates they share;
-//! - `crossing.rs`: flutter crossings and their refinement; `divergence.rs`: static divergence;
+//! - `crossing.rs`: every damping crossing (onset, re-stabilisation) and its refinement; `divergence.rs`: static divergence;
 //! - `linalg.rs`: the small dense linear algebra of the inner loop.
 
 mod continuation;
@@ -59,6 +59,6 @@ mod tracks;
 
 pub use error::FlutterError;
 pub use parallel::{StateInput, solve_states};
-pub use results::{Crossing, StateResult, VgPoint};
+pub use results::{Crossing, CrossingKind, StateResult, VgPoint};
 pub use settings::{Flight, SolverSettings, Tracking};
 pub use state::{solve_state, solve_with};

@@ -1,6 +1,9 @@
-//! What the p-k solution of one morph state returns: V-g points, flutter crossings, divergence.
+//! What the p-k solution of one morph state returns: V-g points, damping crossings (onsets and
+//! re-stabilisations), divergence, mode names.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+
+use crate::physics::structure::ModeName;
 
 /// One point of the V-g / V-ω curves.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -19,17 +22,39 @@ pub struct VgPoint {
     pub converged: bool,
 }
 
+/// Which way an oscillatory mode's damping crosses zero as the speed rises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CrossingKind {
+    /// The damping falls through zero: the mode goes unstable.
+    Onset,
+    /// The damping rises through zero: the mode becomes stable again.
+    Restabilisation,
+}
+
+impl CrossingKind {
+    /// `onset` or `restabilisation`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CrossingKind::Onset => "onset",
+            CrossingKind::Restabilisation => "restabilisation",
+        }
+    }
+}
+
 /// A zero crossing of an oscillatory mode's damping.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Crossing {
-    /// Flutter speed, m/s.
+    /// Speed of the crossing (the flutter speed for the first onset), m/s.
     pub speed: f64,
-    /// Flutter frequency, rad/s.
+    /// Frequency at the crossing, rad/s.
     pub frequency_rad_s: f64,
-    /// Reduced frequency at flutter.
+    /// Reduced frequency at the crossing.
     pub k: f64,
-    /// Mode that goes unstable.
+    /// Mode that crosses.
     pub mode: usize,
+    /// Onset (goes unstable) or re-stabilisation.
+    pub kind: CrossingKind,
 }
 
 /// Results of one morph state.
@@ -37,9 +62,10 @@ pub struct Crossing {
 pub struct StateResult {
     /// V-g/V-ω points, speed-major (all modes at the first speed, then the next speed, …).
     pub points: Vec<VgPoint>,
-    /// Lowest flutter crossing, if any within the speed range.
+    /// Lowest onset (the flutter point), if any within the speed range.
     pub flutter: Option<Crossing>,
-    /// First crossing of every mode that has one, by ascending speed.
+    /// Every crossing of every mode inside the speed range, onsets and re-stabilisations, by
+    /// ascending speed.
     pub crossings: Vec<Crossing>,
     /// Divergence inside the speed range: a real root through zero, i.e. det of the k = 0
     /// stiffness E + ρV²K_s changing sign, refined by bisection.
@@ -50,6 +76,8 @@ pub struct StateResult {
     pub unconverged: usize,
     /// In-vacuo natural frequencies, rad/s.
     pub natural_frequencies_rad_s: Vec<f64>,
+    /// Names of the in-vacuo modes ("1B", "1T", …), by mode index.
+    pub mode_names: Vec<ModeName>,
     /// Lift-curve slope used, 1/rad.
     pub lift_slope: f64,
     /// Points solved by full eigen-solution because continuation was rejected (diagnostic).

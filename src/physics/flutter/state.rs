@@ -7,12 +7,12 @@ use faer::c64;
 use super::crossing::find_crossings;
 use super::divergence::{static_divergence, sweep_divergence};
 use super::error::FlutterError;
-use super::results::{StateResult, VgPoint};
+use super::results::{CrossingKind, StateResult, VgPoint};
 use super::settings::{Flight, SolverSettings};
 use super::system::{System, Work};
 use super::tracks::{ModeIo, Track, predict};
 use crate::physics::aero::{Aerodynamics, BuildAerodynamics};
-use crate::physics::structure::ModalModel;
+use crate::physics::structure::{ModalModel, mode_names};
 
 /// Solve one morph state over the flight's speeds with the aerodynamic model `aero` builds
 /// for it (strip theory from an [`crate::physics::aero::AeroSettings`]).
@@ -60,12 +60,16 @@ fn sweep<A: Aerodynamics>(
     let divergence_static = static_divergence(&sys, &ks.data)?;
     Ok(StateResult {
         points,
-        flutter: crossings.first().copied(),
+        flutter: crossings
+            .iter()
+            .find(|c| c.kind == CrossingKind::Onset)
+            .copied(),
         crossings,
         divergence,
         divergence_static,
         unconverged,
         natural_frequencies_rad_s: modal.natural_frequencies.clone(),
+        mode_names: mode_names(modal),
         lift_slope: aero.lift_slope(),
         fallbacks: modes.fallbacks,
     })
