@@ -213,6 +213,7 @@ fn print_summary(path: &Path) -> Result<()> {
         .deserialize()
         .collect::<Result<_, _>>()
         .with_context(|| format!("cannot read {}", path.display()))?;
+    let rows = pipeline::results::summary::one_per_state(&rows);
     let opt = |v: Option<f64>, prec: usize| v.map_or("-".to_string(), |x| format!("{x:.prec$}"));
     println!(
         "{:<18} {:>6} {:>9} {:>11} {:>9} {:>11} {:>9} {:>5}",
@@ -236,7 +237,7 @@ fn print_summary(path: &Path) -> Result<()> {
                 opt(r.flutter_frequency_hz, 3),
                 opt(r.divergence_speed_m_s, 3),
                 opt(r.change_from_baseline_pct, 2),
-                r.critical_mode.map_or("-".to_string(), |m| m.to_string())
+                r.critical_mode.as_deref().unwrap_or("-")
             );
         }
     }

@@ -6,8 +6,10 @@ use serde::Serialize;
 use crate::physics::flutter::{self, FlutterError, StateInput, StateResult};
 use crate::physics::structure::StructureError;
 use crate::pipeline::model;
-use crate::results::summary::change_pct;
-use crate::results::{FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow};
+use crate::results::summary::{change_pct, one_per_state};
+use crate::results::{
+    CrossingSummary, FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow,
+};
 use crate::spec::Spec;
 
 /// Errors of the flutter stage, naming the variant and state.
@@ -103,7 +105,8 @@ pub fn sweep(spec: &Spec) -> Result<Vec<VariantResult>, AnalysisError> {
     Ok(out)
 }
 
-/// Rows of `flutter_summary.csv`; the baseline of each variant is its first state.
+/// Rows of `flutter_summary.csv` (a row per crossing, or one without a crossing); the
+/// baseline of each variant is its first state.
 pub fn summary_rows(results: &[VariantResult]) -> Vec<SummaryRow> {
     let mut rows = Vec::new();
     for v in results {
@@ -112,26 +115,60 @@ pub fn summary_rows(results: &[VariantResult]) -> Vec<SummaryRow> {
             .first()
             .and_then(|s| s.result.flutter.map(|f| f.speed));
         for s in &v.states {
-            let f = s.result.flutter;
-            rows.push(SummaryRow {
-                variant: v.variant.clone(),
-                p: s.p,
-                span_m: s.span_m,
-                flutter_speed_m_s: f.map(|f| f.speed),
-                flutter_frequency_hz: f.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
-                flutter_frequency_rad_s: f.map(|f| f.frequency_rad_s),
-                flutter_k: f.map(|f| f.k),
-                divergence_speed_m_s: s.result.divergence,
-                critical_mode: f.map(|f| f.mode),
-                change_from_baseline_pct: match (f, base) {
-                    (Some(f), Some(b)) => Some(change_pct(f.speed, b)),
-                    _ => None,
-                },
-                unconverged_points: s.result.unconverged,
-            });
+            let state = state_row(&v.variant, s, base);
+            if s.result.crossings.is_empty() {
+                rows.push(state);
+                continue;
+            }
+            for c in &s.result.crossings {
+                rows.push(SummaryRow {
+                    crossing_kind: Some(c.kind),
+                    crossing_mode: Some(mode_name(&s.result, c.mode)),
+                    crossing_mode_index: Some(c.mode),
+                    crossing_speed_m_s: Some(c.speed),
+                    crossing_frequency_hz: Some(c.frequency_rad_s / std::f64::consts::TAU),
+                    is_flutter: s.result.flutter.as_ref() == Some(c),
+                    ..state.clone()
+                });
+            }
         }
     }
     rows
+}
+
+// The name of mode `r` of a state ("1B", …).
+fn mode_name(r: &StateResult, mode: usize) -> String {
+    r.mode_names
+        .get(mode)
+        .map_or_else(|| mode.to_string(), ToString::to_string)
+}
+
+// The state columns of a `flutter_summary.csv` row (no crossing).
+fn state_row(variant: &str, s: &SolvedState, base: Option<f64>) -> SummaryRow {
+    let f = s.result.flutter;
+    SummaryRow {
+        variant: variant.to_string(),
+        p: s.p,
+        span_m: s.span_m,
+        flutter_speed_m_s: f.map(|f| f.speed),
+        flutter_frequency_hz: f.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+        flutter_frequency_rad_s: f.map(|f| f.frequency_rad_s),
+        flutter_k: f.map(|f| f.k),
+        divergence_speed_m_s: s.result.divergence,
+        critical_mode: f.map(|f| mode_name(&s.result, f.mode)),
+        critical_mode_index: f.map(|f| f.mode),
+        change_from_baseline_pct: match (f, base) {
+            (Some(f), Some(b)) => Some(change_pct(f.speed, b)),
+            _ => None,
+        },
+        unconverged_points: s.result.unconverged,
+        crossing_kind: None,
+        crossing_mode: None,
+        crossing_mode_index: None,
+        crossing_speed_m_s: None,
+        crossing_frequency_hz: None,
+        is_flutter: false,
+    }
 }
 
 /// Rows of `vg.csv` (long form).
@@ -155,6 +192,14 @@ pub fn vg_rows(results: &[VariantResult]) -> Vec<VgRow> {
         }
     }
     rows
+}
+
+// The rows of one variant.
+fn mine(rows: &[SummaryRow], variant: &str) -> Vec<SummaryRow> {
+    rows.iter()
+        .filter(|r| r.variant == variant)
+        .cloned()
+        .collect()
 }
 
 /// Paths of the written result files.
@@ -196,11 +241,12 @@ pub fn write(
                     })
                     .unwrap_or_default(),
                 baseline_lift_slope: first.map(|r| r.lift_slope),
-                states: rows
+                states: one_per_state(&mine(&rows, &v.variant)),
+                crossings: mine(&rows, &v.variant)
                     .iter()
-                    .filter(|r| r.variant == v.variant)
-                    .cloned()
+                    .filter_map(CrossingSummary::of_row)
                     .collect(),
+                warnings: Vec::new(),
             }
         })
         .collect();

@@ -344,7 +344,8 @@ impl<'a> Pipeline<'a> {
 
     fn report_analytical(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
         let dir = self.results_dir();
-        let summary: Vec<crate::results::SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
+        let rows: Vec<crate::results::SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
+        let summary = crate::results::summary::one_per_state(&rows);
         let vg: Vec<crate::results::VgRow> = read_csv(&dir.join("vg.csv"))?;
         let path = crate::report::pages::analytical::write(&dir, self.run_info(), &summary, &vg)
             .map_err(failed)?;

@@ -7,7 +7,8 @@
 //! error names the file and, where the CSV reader knows it, the line.
 //!
 //! This module is a leaf: plain data types and their file I/O, depending on nothing else of
-//! the crate but the morph [`Phase`](crate::physics::morph::Phase) and the atomic write.
+//! the crate but the morph [`Phase`](crate::physics::morph::Phase), the flutter
+//! [`CrossingKind`](crate::physics::flutter::CrossingKind) and the atomic write.
 
 mod file;
 pub mod flutter_vs_time;
@@ -24,5 +25,5 @@ pub use flutter_vs_time::FlutterTimeRow;
 pub use forces::ForceRow;
 pub use slopes::SlopeRow;
 pub use summary::SummaryRow;
-pub use summary_json::{Summary, VariantSummary};
+pub use summary_json::{CrossingSummary, Summary, VariantSummary};
 pub use vg::VgRow;

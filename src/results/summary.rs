@@ -1,10 +1,16 @@
-//! `flutter_summary.csv`: one row per aerodynamic variant and morph state.
+//! `flutter_summary.csv`: one row per damping crossing of every aerodynamic variant and morph
+//! state (onsets and re-stabilisations, the first onset marked as the flutter point), and one
+//! row with empty crossing columns for a state without any crossing. The state's own columns
+//! (flutter speed, divergence, …) repeat on each of its rows, so [`one_per_state`] gives back
+//! one row per state.
 
 use serde::{Deserialize, Serialize};
 
 use super::CsvFile;
+pub use crate::physics::flutter::CrossingKind;
 
-/// One row of `flutter_summary.csv`: one morph state of one aerodynamic variant.
+/// One row of `flutter_summary.csv`: one crossing (or none) of one morph state of one
+/// aerodynamic variant.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SummaryRow {
     /// Aerodynamic variant name.
@@ -23,13 +29,28 @@ pub struct SummaryRow {
     pub flutter_k: Option<f64>,
     /// Divergence speed, m/s (empty: none in the speed range).
     pub divergence_speed_m_s: Option<f64>,
-    /// Index of the mode that goes unstable (0-based, in-vacuo order at the lowest speed).
-    pub critical_mode: Option<usize>,
+    /// Name of the mode that goes unstable at the flutter speed ("1B", "1T", …, from its
+    /// in-vacuo shape).
+    pub critical_mode: Option<String>,
+    /// Index of that mode (0-based, in-vacuo order).
+    pub critical_mode_index: Option<usize>,
     /// Flutter speed change from the baseline state (first state) of the variant, %
     /// (see [`change_pct`]).
     pub change_from_baseline_pct: Option<f64>,
     /// Points of the sweep where the k iteration did not converge.
     pub unconverged_points: usize,
+    /// `onset` or `restabilisation` (empty: the state has no crossing).
+    pub crossing_kind: Option<CrossingKind>,
+    /// Name of the crossing mode.
+    pub crossing_mode: Option<String>,
+    /// Index of the crossing mode (0-based, in-vacuo order).
+    pub crossing_mode_index: Option<usize>,
+    /// Speed of the crossing, m/s.
+    pub crossing_speed_m_s: Option<f64>,
+    /// Frequency at the crossing, Hz.
+    pub crossing_frequency_hz: Option<f64>,
+    /// Whether this crossing is the flutter point (the state's first onset).
+    pub is_flutter: bool,
 }
 
 impl CsvFile for SummaryRow {
@@ -39,6 +60,19 @@ impl CsvFile for SummaryRow {
 /// Percentage change of `v` from `base`: 100·(v − base)/base.
 pub fn change_pct(v: f64, base: f64) -> f64 {
     100.0 * (v - base) / base
+}
+
+/// One row per (variant, state): the first row of each, in order (the state columns repeat
+/// on every row of a state).
+pub fn one_per_state(rows: &[SummaryRow]) -> Vec<SummaryRow> {
+    let mut out: Vec<SummaryRow> = Vec::new();
+    for r in rows {
+        let same = |o: &SummaryRow| o.variant == r.variant && o.p.to_bits() == r.p.to_bits();
+        if !out.last().is_some_and(same) {
+            out.push(r.clone());
+        }
+    }
+    out
 }
 
 /// The variant names of summary rows, in order of first appearance.
@@ -68,9 +102,16 @@ mod tests {
             flutter_frequency_rad_s: None,
             flutter_k: None,
             divergence_speed_m_s: None,
-            critical_mode: Some(1),
+            critical_mode: Some("1T".into()),
+            critical_mode_index: Some(1),
             change_from_baseline_pct: Some(0.0),
             unconverged_points: 0,
+            crossing_kind: Some(CrossingKind::Onset),
+            crossing_mode: Some("1T".into()),
+            crossing_mode_index: Some(1),
+            crossing_speed_m_s: Some(27.0),
+            crossing_frequency_hz: None,
+            is_flutter: true,
         };
         let p = crate::results::write_rows(dir.path(), std::slice::from_ref(&row)).unwrap();
         assert!(p.ends_with("flutter_summary.csv"));
@@ -82,11 +123,22 @@ mod tests {
                 .unwrap()
                 .starts_with("variant,p,span_m,flutter_speed_m_s,")
         );
-        assert_eq!(lines.next().unwrap(), "qs,0.0,13.5,27.0,,,,,1,0.0,0");
+        assert_eq!(
+            lines.next().unwrap(),
+            "qs,0.0,13.5,27.0,,,,,1T,1,0.0,0,onset,1T,1,27.0,,true"
+        );
         assert_eq!(
             crate::results::read_rows::<SummaryRow>(dir.path()).unwrap(),
-            [row]
+            [row.clone()]
         );
+        let second = SummaryRow {
+            crossing_kind: Some(CrossingKind::Restabilisation),
+            is_flutter: false,
+            ..row.clone()
+        };
+        let next = SummaryRow { p: 0.1, ..row.clone() };
+        let rows = [row.clone(), second, next.clone()];
+        assert_eq!(one_per_state(&rows), [row, next]);
     }
 
     #[test]

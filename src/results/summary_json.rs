@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::SummaryRow;
+use super::summary::CrossingKind;
 
 /// The content of `summary.json`.
 ///
@@ -36,8 +37,49 @@ pub struct VariantSummary {
     pub baseline_natural_frequencies_hz: Vec<f64>,
     /// Lift-curve slope of the first state, 1/rad.
     pub baseline_lift_slope: Option<f64>,
-    /// One entry per state (the rows of `flutter_summary.csv`).
+    /// One entry per state (the state columns of `flutter_summary.csv`).
     pub states: Vec<SummaryRow>,
+    /// Every damping crossing of every state, by state and ascending speed.
+    #[serde(default)]
+    pub crossings: Vec<CrossingSummary>,
+    /// Warnings about the validity of the results (e.g. a flutter speed at a Mach number where
+    /// an incompressible slope is doubtful).
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// One damping crossing of one state (a crossing row of `flutter_summary.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CrossingSummary {
+    /// Span extension fraction p of the state.
+    pub p: f64,
+    /// Mode name ("1B", "1T", …).
+    pub mode: String,
+    /// Mode index (0-based, in-vacuo order).
+    pub mode_index: usize,
+    /// Onset or re-stabilisation.
+    pub kind: CrossingKind,
+    /// Speed, m/s.
+    pub speed_m_s: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Whether it is the state's flutter point (its first onset).
+    pub is_flutter: bool,
+}
+
+impl CrossingSummary {
+    /// The crossing of a `flutter_summary.csv` row, if the row has one.
+    pub fn of_row(r: &SummaryRow) -> Option<Self> {
+        Some(Self {
+            p: r.p,
+            mode: r.crossing_mode.clone()?,
+            mode_index: r.crossing_mode_index?,
+            kind: r.crossing_kind?,
+            speed_m_s: r.crossing_speed_m_s?,
+            frequency_hz: r.crossing_frequency_hz?,
+            is_flutter: r.is_flutter,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -59,6 +101,8 @@ mod tests {
                 baseline_natural_frequencies_hz: vec![1.0, 2.0],
                 baseline_lift_slope: Some(5.9),
                 states: vec![],
+                crossings: vec![],
+                warnings: vec!["w".into()],
             }],
         };
         crate::results::write_json(&path, &summary).unwrap();

@@ -169,9 +169,16 @@ mod tests {
             flutter_frequency_rad_s: Some(1.2 * std::f64::consts::TAU),
             flutter_k: Some(0.1),
             divergence_speed_m_s: None,
-            critical_mode: Some(1),
+            critical_mode: Some("1T".into()),
+            critical_mode_index: Some(1),
             change_from_baseline_pct: Some(change(p)),
             unconverged_points: 0,
+            crossing_kind: None,
+            crossing_mode: None,
+            crossing_mode_index: None,
+            crossing_speed_m_s: None,
+            crossing_frequency_hz: None,
+            is_flutter: false,
         }
     }
 
