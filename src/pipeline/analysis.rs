@@ -211,6 +211,27 @@ pub struct Written {
     pub vg_csv: std::path::PathBuf,
     /// `summary.json`.
     pub summary_json: std::path::PathBuf,
+    /// `flutter_summary.f06`: the first state of each variant as NASTRAN SOL 145 flutter
+    /// summary pages (a subcase per variant).
+    pub f06: std::path::PathBuf,
+}
+
+/// The NASTRAN-like flutter summary of the first state of every variant (subcase i + 1 is
+/// variant i).
+pub fn f06_text(spec: &Spec, results: &[VariantResult]) -> String {
+    use crate::results::nastran::{F06Heading, flutter_summary_f06};
+    let mut text = String::new();
+    for (i, v) in results.iter().enumerate() {
+        let Some(s) = v.states.first() else { continue };
+        let heading = F06Heading {
+            title: format!("{} {} p = {}", spec.name, v.variant, s.p),
+            subcase: i as u32 + 1,
+            mach: 0.0,
+            density_ratio: 1.0,
+        };
+        text.push_str(&flutter_summary_f06(&heading, &s.result.points));
+    }
+    text
 }
 
 /// Write `flutter_summary.csv`, `vg.csv` and `summary.json` into `results_dir`.
@@ -224,7 +245,14 @@ pub fn write(
         summary_csv: crate::results::write_rows(results_dir, &rows)?,
         vg_csv: crate::results::write_rows(results_dir, &vg_rows(results))?,
         summary_json: results_dir.join(Summary::<&Spec>::FILE),
+        f06: results_dir.join("flutter_summary.f06"),
     };
+    crate::atomic::write_str(&written.f06, &f06_text(spec, results)).map_err(|source| {
+        crate::results::ResultsError::Write {
+            path: written.f06.clone(),
+            source,
+        }
+    })?;
     let variants = results
         .iter()
         .map(|v| {

@@ -334,10 +334,15 @@ impl<'a> Pipeline<'a> {
         let results = analysis::sweep(self.spec).map_err(failed)?;
         let seconds = t0.elapsed().as_secs_f64();
         let written = analysis::write(&self.results_dir(), self.spec, &results).map_err(failed)?;
-        let rows = analysis::summary_rows(&results);
+        let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));
         Ok(json!({
             "solve_seconds": seconds,
-            "files": self.files(&[&written.summary_csv, &written.vg_csv, &written.summary_json]),
+            "files": self.files(&[
+                &written.summary_csv,
+                &written.vg_csv,
+                &written.summary_json,
+                &written.f06,
+            ]),
             "baseline": rows.iter().filter(|r| r.p == rows[0].p).map(|r| json!({"variant": r.variant, "flutter_speed_m_s": r.flutter_speed_m_s})).collect::<Vec<_>>(),
         }))
     }

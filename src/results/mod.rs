@@ -6,13 +6,18 @@
 //! meanings are on the fields. Every file is written atomically ([`crate::atomic`]); a read
 //! error names the file and, where the CSV reader knows it, the line.
 //!
+//! `nastran.rs` writes (and reads back) one state's V-g points as the "FLUTTER SUMMARY" pages of
+//! a NASTRAN SOL 145 F06 file.
+//!
 //! This module is a leaf: plain data types and their file I/O, depending on nothing else of
 //! the crate but the morph [`Phase`](crate::physics::morph::Phase), the flutter
-//! [`CrossingKind`](crate::physics::flutter::CrossingKind) and the atomic write.
+//! [`CrossingKind`](crate::physics::flutter::CrossingKind) and
+//! [`VgPoint`](crate::physics::flutter::VgPoint), and the atomic write.
 
 mod file;
 pub mod flutter_vs_time;
 pub mod forces;
+pub mod nastran;
 pub mod slopes;
 pub mod summary;
 pub mod summary_json;

@@ -16,6 +16,8 @@ pub struct VgPoint {
     pub damping: f64,
     /// Frequency Im(p), rad/s.
     pub frequency_rad_s: f64,
+    /// Decay rate Re(p), 1/s (negative is stable).
+    pub real_part: f64,
     /// Reduced frequency k = Im(p)·b/V.
     pub k: f64,
     /// Whether the k iteration converged.

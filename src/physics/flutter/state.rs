@@ -178,6 +178,7 @@ fn vg_points(tracks: &[Track], speeds: &[f64]) -> (Vec<VgPoint>, usize) {
                 speed,
                 damping: root.damping(),
                 frequency_rad_s: root.p.im,
+                real_part: root.p.re,
                 k: root.k,
                 converged: root.converged,
             });
