@@ -3,6 +3,10 @@
 
 use serde::Serialize;
 
+use crate::physics::aero::{
+    AeroError, Compressibility, CompressibilitySettings, CompressibleSettings,
+    SEA_LEVEL_SPEED_OF_SOUND,
+};
 use crate::physics::flutter::{self, FlutterError, StateInput, StateResult};
 use crate::physics::structure::StructureError;
 use crate::pipeline::model;
@@ -10,7 +14,8 @@ use crate::results::summary::{change_pct, one_per_state};
 use crate::results::{
     CrossingSummary, FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow,
 };
-use crate::spec::Spec;
+use crate::spec::aero::CompressibilitySpec;
+use crate::spec::{AeroSpec, Spec};
 
 /// Errors of the flutter stage, naming the variant and state.
 #[derive(Debug, thiserror::Error)]
@@ -24,6 +29,14 @@ pub enum AnalysisError {
         p: f64,
         /// Cause.
         source: StructureError,
+    },
+    /// The compressibility model refuses the variant's speeds.
+    #[error("variant `{variant}`: compressibility: {source}")]
+    Compressibility {
+        /// Variant name.
+        variant: String,
+        /// Cause.
+        source: AeroError,
     },
     /// The p-k solution of a state failed.
     #[error("variant `{variant}`, p = {p}: flutter: {source}")]
@@ -55,6 +68,31 @@ pub struct VariantResult {
     pub variant: String,
     /// States in the order of the spec's morph range.
     pub states: Vec<SolvedState>,
+    /// Warnings about the validity of the results (e.g. a flutter speed above Mach 0.3 with an
+    /// incompressible slope), for the terminal and `summary.json`.
+    pub warnings: Vec<String>,
+}
+
+/// The compressibility model of a variant.
+pub fn compressibility(a: &AeroSpec) -> CompressibilitySettings {
+    CompressibilitySettings {
+        model: match a.compressibility {
+            CompressibilitySpec::None => Compressibility::None,
+            CompressibilitySpec::PrandtlGlauert => Compressibility::PrandtlGlauert,
+        },
+        speed_of_sound: a.speed_of_sound.unwrap_or(SEA_LEVEL_SPEED_OF_SOUND),
+    }
+}
+
+// A warning per state whose flutter speed lies above Mach 0.3 with an incompressible slope.
+fn mach_warnings(cs: &CompressibilitySettings, states: &[SolvedState]) -> Vec<String> {
+    states
+        .iter()
+        .filter_map(|s| {
+            let f = s.result.flutter?;
+            cs.mach_warning(f.speed).map(|w| format!("p = {}: {w}", s.p))
+        })
+        .collect()
 }
 
 /// Solve every variant at every morph state of the spec.
@@ -75,8 +113,18 @@ pub fn sweep(spec: &Spec) -> Result<Vec<VariantResult>, AnalysisError> {
     }
     let mut out = Vec::with_capacity(spec.aero.len());
     for a in &spec.aero {
-        let aero = model::aero_settings(a);
-        let inputs: Vec<StateInput> = modals
+        let cs = compressibility(a);
+        let max_speed = flight.speeds.iter().copied().fold(0.0, f64::max);
+        cs.check(max_speed)
+            .map_err(|source| AnalysisError::Compressibility {
+                variant: a.name.clone(),
+                source,
+            })?;
+        let aero = CompressibleSettings {
+            strip: model::aero_settings(a),
+            compressibility: cs,
+        };
+        let inputs: Vec<StateInput<CompressibleSettings>> = modals
             .iter()
             .map(|m| StateInput {
                 modal: m.clone(),
@@ -99,6 +147,10 @@ pub fn sweep(spec: &Spec) -> Result<Vec<VariantResult>, AnalysisError> {
         }
         out.push(VariantResult {
             variant: a.name.clone(),
+            warnings: mach_warnings(&cs, &states)
+                .into_iter()
+                .map(|w| format!("variant `{}`, {w}", a.name))
+                .collect(),
             states,
         });
     }
@@ -274,7 +326,7 @@ pub fn write(
                     .iter()
                     .filter_map(CrossingSummary::of_row)
                     .collect(),
-                warnings: Vec::new(),
+                warnings: v.warnings.clone(),
             }
         })
         .collect();

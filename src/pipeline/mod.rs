@@ -332,6 +332,9 @@ impl<'a> Pipeline<'a> {
     fn flutter_analytical(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
         let t0 = std::time::Instant::now();
         let results = analysis::sweep(self.spec).map_err(failed)?;
+        for w in results.iter().flat_map(|v| &v.warnings) {
+            eprintln!("flutter: warning: {w}");
+        }
         let seconds = t0.elapsed().as_secs_f64();
         let written = analysis::write(&self.results_dir(), self.spec, &results).map_err(failed)?;
         let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));

@@ -21,6 +21,24 @@ pub struct AeroSpec {
     /// Lift-curve slope a_W, per radian; default 2π.
     #[serde(default)]
     pub lift_slope: Option<LiftSlopeSpec>,
+    /// Compressibility correction of the circulatory loads at each speed's Mach number:
+    /// `none` (default) or `prandtl_glauert` (× 1/√(1 − M²), refused above Mach 0.7).
+    #[serde(default)]
+    pub compressibility: CompressibilitySpec,
+    /// Speed of sound for the Mach number, m/s; default 340.3 (sea level).
+    #[serde(default)]
+    pub speed_of_sound: Option<f64>,
+}
+
+/// Compressibility corrections.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CompressibilitySpec {
+    /// Incompressible strip theory.
+    #[default]
+    None,
+    /// Prandtl-Glauert: circulatory loads × 1/√(1 − M²) with M = V/a.
+    PrandtlGlauert,
 }
 
 /// Strip-theory models.
@@ -77,8 +95,8 @@ fn is_variant_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
-/// Check every variant.
-pub(super) fn check_all(variants: &[AeroSpec], c: &mut Checks) {
+/// Check every variant; `max_speed` is the highest speed of the flight's range, m/s.
+pub(super) fn check_all(variants: &[AeroSpec], max_speed: f64, c: &mut Checks) {
     if variants.is_empty() {
         c.fail("aero", "expected at least one aerodynamic variant");
     }
@@ -100,6 +118,25 @@ pub(super) fn check_all(variants: &[AeroSpec], c: &mut Checks) {
         if let Some(ls) = &a.lift_slope {
             ls.check(c, &format!("{f}.lift_slope"));
         }
+        check_compressibility(a, &f, max_speed, c);
+    }
+}
+
+/// The speed of sound is positive; with Prandtl-Glauert the speeds stay below Mach 0.7.
+fn check_compressibility(a: &AeroSpec, f: &str, max_speed: f64, c: &mut Checks) {
+    let sound = a.speed_of_sound.unwrap_or(340.3);
+    if !c.positive(&format!("{f}.speed_of_sound"), sound) {
+        return;
+    }
+    let mach = max_speed / sound;
+    if a.compressibility == CompressibilitySpec::PrandtlGlauert && mach > 0.7 {
+        c.fail(
+            format!("{f}.compressibility"),
+            format!(
+                "prandtl_glauert is valid up to Mach 0.7; the speeds reach {max_speed} m/s, \
+                 Mach {mach:.3} at a speed of sound of {sound} m/s"
+            ),
+        );
     }
 }
 

@@ -125,7 +125,7 @@ impl Spec {
         if let Some(d) = &self.damping {
             d.check(c);
         }
-        aero::check_all(&self.aero, c);
+        aero::check_all(&self.aero, self.flight.speeds.to, c);
         self.flight.check(c);
         let telescopic = matches!(self.wing, WingSpec::Telescopic(_));
         if let Some(m) = &self.morph {

@@ -11,6 +11,7 @@ mod foam_openfoam;
 mod forces_backends;
 mod forces_fixtures;
 mod forces_fuzz;
+mod physics_modes;
 mod physics_tracking;
 mod physics_validation;
 mod plot_html;

@@ -24,6 +24,8 @@
 //!   skips the k iteration and solves each speed once);
 //! - [`Aerodynamics::static_stiffness`]: K_s, the k = 0 aerodynamic stiffness per ρV², so that
 //!   E + ρV²K_s is singular at static divergence;
+//! - [`Aerodynamics::static_scale`] and [`Aerodynamics::static_speed`] (defaults: none) when the
+//!   static loads depend on V other than through ρV² (a compressibility correction);
 //! - [`Aerodynamics::semichord`]: the reference length b of the reduced frequency;
 //! - [`Aerodynamics::lift_slope`]: the lift-curve slope, reported with the results.
 //!
@@ -68,6 +70,18 @@ pub trait Aerodynamics {
     /// K_s, the static (k = 0) aerodynamic stiffness per ρV²: E + ρV²K_s is singular at
     /// divergence.
     fn static_stiffness(&self) -> Matrix;
+
+    /// The factor s(V) on K_s at speed V when the static loads depend on the speed other than
+    /// through ρV² (compressibility): E + ρV²s(V)K_s is singular at divergence. Default 1.
+    fn static_scale(&self, _v: f64) -> f64 {
+        1.0
+    }
+
+    /// The divergence speed V with ρV²s(V) = ρV0², from the divergence speed V0 of K_s alone.
+    /// Default V0 (s ≡ 1).
+    fn static_speed(&self, v0: f64) -> f64 {
+        v0
+    }
 }
 
 /// Settings that build the [`Aerodynamics`] of a modal model (one model per morph state).

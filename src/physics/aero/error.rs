@@ -19,6 +19,11 @@ pub enum AeroError {
         lo: f64,
         hi: f64,
     },
+    /// The Prandtl-Glauert correction is asked above M = 0.7.
+    #[error(
+        "Prandtl-Glauert correction at V = {speed} m/s, Mach {mach:.3}: above Mach 0.7, where the linear correction fails"
+    )]
+    MachTooHigh { speed: f64, mach: f64 },
     /// A time table needs the state's time.
     #[error("lift-slope table against time needs the morph state's time, none was given")]
     NoTime,

@@ -6,6 +6,8 @@
 //!   adding one), and [`BuildAerodynamics`], settings that build a model per morph state;
 //! - `strip.rs`: [`StripTheory`], the implementation today, built from [`AeroSettings`];
 //! - `theodorsen/`: Theodorsen's function (exact, tabulated, Jones) and Wagner's function;
+//! - `compressibility.rs`: the Prandtl-Glauert correction of the circulatory loads at each speed
+//!   ([`CompressibleStrip`], built from [`CompressibleSettings`]) and the Mach guards;
 //! - `lift_slope.rs`: the lift-curve slope a_W ([`LiftSlope`]: constant, lifting line,
 //!   Helmbold, tables);
 //! - `error.rs`: [`AeroError`].
@@ -23,12 +25,17 @@
 //! share one static (divergence) stiffness.
 
 mod aerodynamics;
+mod compressibility;
 mod error;
 mod lift_slope;
 mod strip;
 mod theodorsen;
 
 pub use aerodynamics::{Aerodynamics, BuildAerodynamics};
+pub use compressibility::{
+    Compressibility, CompressibilitySettings, CompressibleSettings, CompressibleStrip, MACH_LIMIT,
+    MACH_WARNING, MachWarning, SEA_LEVEL_SPEED_OF_SOUND, prandtl_glauert_factor,
+};
 pub use error::AeroError;
 pub use lift_slope::{LiftSlope, aspect_ratio, helmbold_slope, lifting_line_slope};
 pub use strip::{AeroModel, AeroSettings, SpeedOperators, StripTheory};

@@ -7,10 +7,10 @@ use super::system::System;
 use crate::physics::aero::Aerodynamics;
 
 impl<A: Aerodynamics> System<'_, A> {
-    // det(E + ρV²K_s): zero at static divergence.
+    // det(E + ρV²s(V)K_s): zero at static divergence (s ≡ 1 unless compressible).
     pub(super) fn static_det(&self, v: f64, ks: &[f64]) -> f64 {
         let e = &self.modal.stiffness.data;
-        let s = self.rho * v * v;
+        let s = self.rho * v * v * self.aero.static_scale(v);
         let m: linalg::Scratch<f64> = e.iter().zip(ks).map(|(a, b)| a + s * b).collect();
         linalg::det_real(&m, self.n)
     }
@@ -47,7 +47,8 @@ pub(super) fn sweep_divergence<A: Aerodynamics>(
     None
 }
 
-// Lowest V with E + ρV²K_s singular: μ eigenvalue of E⁻¹K_s, real and negative, V = √(−1/(ρμ)).
+// Lowest V with E + ρV²s(V)K_s singular: μ eigenvalue of E⁻¹K_s, real and negative,
+// V0 = √(−1/(ρμ)), V from V0 by the model's s(V).
 pub(super) fn static_divergence<A: Aerodynamics>(
     sys: &System<A>,
     ks: &[f64],
@@ -66,5 +67,6 @@ pub(super) fn static_divergence<A: Aerodynamics>(
         .iter()
         .filter(|z| z.im.abs() <= 1e-9 * z.norm() && z.re < 0.0)
         .map(|z| (-1.0 / (sys.rho * z.re)).sqrt())
-        .min_by(f64::total_cmp))
+        .min_by(f64::total_cmp)
+        .map(|v0| sys.aero.static_speed(v0)))
 }

@@ -1,0 +1,210 @@
+//! Mode names and every damping crossing, read off the solver's results; each reference
+//! number comes from a closed form or from an independent computation inside the test.
+
+use std::f64::consts::PI;
+
+use pipeline::physics::aero::{
+    AeroModel, AeroSettings, Compressibility, CompressibilitySettings, CompressibleSettings,
+    LiftSlope, TheodorsenFunction, prandtl_glauert_factor,
+};
+use pipeline::physics::flutter::{CrossingKind, Flight, SolverSettings, solve_state};
+use pipeline::physics::structure::{
+    Damping, ModalModel, ModeFamily, ModeSet, TelescopicWing, UniformWing, assemble, mode_names,
+    telescopic, uniform,
+};
+
+use crate::util::rel;
+
+fn theodorsen() -> AeroSettings {
+    AeroSettings {
+        model: AeroModel::Theodorsen {
+            function: TheodorsenFunction::Exact,
+        },
+        lift_slope: LiftSlope::Constant { value: 2.0 * PI },
+        time: None,
+    }
+}
+
+fn quasi_steady() -> AeroSettings {
+    AeroSettings {
+        model: AeroModel::QuasiSteady { m_theta_dot: -1.2 },
+        lift_slope: LiftSlope::Constant { value: 2.0 * PI },
+        time: None,
+    }
+}
+
+#[test]
+fn explore_hump() {
+    let wing = TelescopicWing::table1(13.5);
+    for family in [ModeFamily::Polynomial, ModeFamily::BeamEigen] {
+        let modes = ModeSet { family, bending: 6, torsion: 6 };
+        for p in [0.10, 0.11, 0.15] {
+            let modal = assemble(&telescopic(&wing, p).unwrap(), &modes, &Damping::None).unwrap();
+            for (name, aero) in [("qs", quasi_steady()), ("th", theodorsen())] {
+                let flight = Flight::linspace(1.225, 0.5, 60.0, 500);
+                let r = solve_state(&modal, &aero, &flight, &SolverSettings::default()).unwrap();
+                let names: Vec<String> = r.mode_names.iter().map(|n| n.to_string()).collect();
+                println!("{family:?} p={p} {name} names={names:?} flutter={:?}", r.flutter.map(|f| f.speed));
+                for c in &r.crossings {
+                    println!("   {:?} mode {} {} at {:.3} m/s, {:.3} rad/s", c.kind, c.mode, names[c.mode], c.speed, c.frequency_rad_s);
+                }
+            }
+        }
+    }
+}
+
+fn names(modal: &ModalModel) -> Vec<String> {
+    mode_names(modal).iter().map(ToString::to_string).collect()
+}
+
+// Goland wing (Goland & Luke 1948): 6.096 m × 1.8288 m, EA 33 %, CG 43 %.
+fn goland() -> UniformWing {
+    let c = 1.8288;
+    UniformWing {
+        semi_span: 6.096,
+        chord: c,
+        x_f: 0.33 * c,
+        mass_per_length: 35.71,
+        x_cg: 0.43 * c,
+        pitch_inertia: 8.64,
+        ei: 9.77e6,
+        gj: 0.987e6,
+    }
+}
+
+fn goland_modal(n: usize) -> ModalModel {
+    let modes = ModeSet {
+        family: ModeFamily::BeamEigen,
+        bending: n,
+        torsion: n,
+    };
+    assemble(&uniform(&goland()).unwrap(), &modes, &Damping::None).unwrap()
+}
+
+#[test]
+fn goland_modes_are_named_in_the_order_of_their_uncoupled_frequencies() {
+    // Uncoupled cantilever frequencies: bending ω = (β_n L)² √(EI/(m L⁴)) with β_n L = 1.8751,
+    // 4.6941, 7.8548, 10.9955 (1B ≈ 49.5 rad/s); torsion ω = (2n − 1)π/2 · √(GJ/I_θ)/L
+    // (1T ≈ 87.1 rad/s). Sorted together they give the expected sequence of names.
+    let w = goland();
+    let l = w.semi_span;
+    let bending = [1.8751, 4.6941, 7.8548, 10.9955]
+        .map(|bl: f64| bl * bl * (w.ei / (w.mass_per_length * l.powi(4))).sqrt());
+    let torsion = [1.0, 3.0, 5.0, 7.0].map(|m: f64| m * PI / 2.0 * (w.gj / w.pitch_inertia).sqrt() / l);
+    assert!(rel(bending[0], 49.5) < 0.005 && rel(torsion[0], 87.1) < 0.005);
+    let mut all: Vec<(f64, String)> = bending
+        .iter()
+        .enumerate()
+        .map(|(i, &f)| (f, format!("{}B", i + 1)))
+        .chain(torsion.iter().enumerate().map(|(i, &f)| (f, format!("{}T", i + 1))))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let expected: Vec<String> = all.into_iter().map(|(_, n)| n).collect();
+    let modal = goland_modal(4);
+    assert_eq!(names(&modal), expected);
+    assert_eq!(&expected[..3], ["1B", "1T", "2T"]);
+    // The coupled frequencies stay near the uncoupled ones (the repo's 7.66 / 15.24 Hz).
+    assert!(rel(modal.natural_frequencies[0] / (2.0 * PI), 7.66) < 0.005);
+    assert!(rel(modal.natural_frequencies[1] / (2.0 * PI), 15.24) < 0.005);
+}
+
+#[test]
+fn telescopic_wing_modes_are_named_for_every_extension() {
+    let wing = TelescopicWing::table1(13.5);
+    let modes = ModeSet {
+        family: ModeFamily::BeamEigen,
+        bending: 3,
+        torsion: 3,
+    };
+    for p in [0.0, 0.5, 0.9] {
+        let modal = assemble(&telescopic(&wing, p).unwrap(), &modes, &Damping::None).unwrap();
+        let mut got = names(&modal);
+        assert_eq!(got[0], "1B", "p = {p}: {got:?}");
+        got.sort();
+        assert_eq!(got, ["1B", "1T", "2B", "2T", "3B", "3T"], "p = {p}");
+    }
+}
+
+#[test]
+fn goland_flutter_is_the_1t_mode_in_the_state_result() {
+    let flight = Flight::linspace(1.225, 20.0, 200.0, 61);
+    let r = solve_state(&goland_modal(2), &theodorsen(), &flight, &SolverSettings::default())
+        .unwrap();
+    let f = r.flutter.unwrap();
+    assert_eq!(f.kind, CrossingKind::Onset);
+    assert_eq!(r.mode_names[f.mode].to_string(), "1T");
+}
+
+// Wright & Cooper's flexible wing (s = 7.5 m, c = 2 m, x_f = 0.48c, 100 kg/m², EI = 2e7,
+// GJ = 2e6), quasi-steady strip theory, 2 + 2 beam modes.
+fn wright_cooper() -> ModalModel {
+    let w = UniformWing::from_mass_per_area(7.5, 2.0, 0.96, 100.0, 2e7, 2e6);
+    let modes = ModeSet {
+        family: ModeFamily::BeamEigen,
+        bending: 2,
+        torsion: 2,
+    };
+    assemble(&uniform(&w).unwrap(), &modes, &Damping::None).unwrap()
+}
+
+fn compressible(strip: AeroSettings, model: Compressibility) -> CompressibleSettings {
+    CompressibleSettings {
+        strip,
+        compressibility: CompressibilitySettings {
+            model,
+            speed_of_sound: 340.3,
+        },
+    }
+}
+
+#[test]
+fn prandtl_glauert_divergence_matches_the_hand_computation() {
+    // Divergence is where E + ρV²K_s is singular. Incompressible: ρV0²K_s at V0 = 157.4 m/s.
+    // With Prandtl-Glauert the static (circulatory) stiffness at V is ρV²K_s/√(1 − V²/a²), so
+    // divergence needs V²/√(1 − V²/a²) = V0², i.e. V⁴ = V0⁴(1 − V²/a²), the quadratic in V²
+    //   V⁴ + (V0⁴/a²)V² − V0⁴ = 0  ⇒  V² = (−V0⁴/a² + √(V0⁸/a⁴ + 4V0⁴))/2
+    // (the positive root). V0 is the closed form of Wright & Cooper §7,
+    // V0 = √(π²GJ/(2ρ e c² s² a_W)) with e = x_f/c − 1/4.
+    let (s, c, e, gj, rho, a) = (7.5, 2.0, 0.48 - 0.25, 2e6, 1.225, 340.3);
+    let v0 = (PI * PI * gj / (2.0 * rho * e * c * c * s * s * 2.0 * PI)).sqrt();
+    let (v04, a2) = (v0.powi(4), a * a);
+    let hand = (0.5 * (-v04 / a2 + (v04 * v04 / (a2 * a2) + 4.0 * v04).sqrt())).sqrt();
+    assert!(hand < v0 && hand > 140.0, "{hand}");
+    let modal = wright_cooper();
+    let flight = Flight::linspace(rho, 5.0, 230.0, 91);
+    let settings = SolverSettings::default();
+    let pg = compressible(quasi_steady(), Compressibility::PrandtlGlauert);
+    let r = solve_state(&modal, &pg, &flight, &settings).unwrap();
+    assert!(rel(r.divergence.unwrap(), hand) < 1e-6, "{:?} vs {hand}", r.divergence);
+    assert!(rel(r.divergence_static.unwrap(), hand) < 1e-9);
+    // Without the correction the same settings give V0 and the plain strip theory's numbers.
+    let none = compressible(quasi_steady(), Compressibility::None);
+    let r0 = solve_state(&modal, &none, &flight, &settings).unwrap();
+    assert!(rel(r0.divergence.unwrap(), v0) < 1e-6);
+    assert_eq!(r0, solve_state(&modal, &quasi_steady(), &flight, &settings).unwrap());
+}
+
+#[test]
+fn prandtl_glauert_flutter_is_consistent_with_its_own_mach_number() {
+    // The corrected flutter speed V_F must be the flutter speed of the incompressible model
+    // whose slope is 2π/√(1 − M_F²) at M_F = V_F/a: at V_F the two have the same operators.
+    let modal = goland_modal(2);
+    let flight = Flight::linspace(1.225, 20.0, 200.0, 61);
+    let settings = SolverSettings::default();
+    let pg = compressible(theodorsen(), Compressibility::PrandtlGlauert);
+    let vf = solve_state(&modal, &pg, &flight, &settings).unwrap().flutter.unwrap().speed;
+    let incompressible = solve_state(&modal, &theodorsen(), &flight, &settings)
+        .unwrap()
+        .flutter
+        .unwrap()
+        .speed;
+    assert!(vf < incompressible, "{vf} vs {incompressible}");
+    let scaled = AeroSettings {
+        lift_slope: LiftSlope::Constant {
+            value: 2.0 * PI * prandtl_glauert_factor(vf / 340.3),
+        },
+        ..theodorsen()
+    };
+    let check = solve_state(&modal, &scaled, &flight, &settings).unwrap().flutter.unwrap();
+    assert!(rel(check.speed, vf) < 1e-6, "{} vs {vf}", check.speed);
+}
