@@ -7,7 +7,7 @@ use pipeline::physics::aero::{
     AeroModel, AeroSettings, Compressibility, CompressibilitySettings, CompressibleSettings,
     LiftSlope, TheodorsenFunction, prandtl_glauert_factor,
 };
-use pipeline::physics::flutter::{CrossingKind, Flight, SolverSettings, solve_state};
+use pipeline::physics::flutter::{CrossingKind, Flight, SolverSettings, StateResult, solve_state};
 use pipeline::physics::structure::{
     Damping, ModalModel, ModeFamily, ModeSet, TelescopicWing, UniformWing, assemble, mode_names,
     telescopic, uniform,
@@ -33,24 +33,95 @@ fn quasi_steady() -> AeroSettings {
     }
 }
 
+// The paper's section-4 telescopic wing (Table 1, S = 13.5 m) at p = 0.15 with 6 bending and
+// 6 torsion beam modes, quasi-steady strip theory.
+fn section4_hump_state() -> ModalModel {
+    let modes = ModeSet {
+        family: ModeFamily::BeamEigen,
+        bending: 6,
+        torsion: 6,
+    };
+    let beam = telescopic(&TelescopicWing::table1(13.5), 0.15).unwrap();
+    assemble(&beam, &modes, &Damping::None).unwrap()
+}
+
+// Zero crossings of one mode's damping on a grid, by linear interpolation between the points
+// that bracket them, with +1 for an onset (falling through zero) and −1 for a re-stabilisation.
+fn grid_crossings(r: &StateResult, mode: usize) -> Vec<(f64, i32)> {
+    let pts: Vec<_> = r.points.iter().filter(|p| p.mode == mode).collect();
+    pts.windows(2)
+        .filter(|w| w[0].frequency_rad_s > 0.0 && w[1].frequency_rad_s > 0.0)
+        .filter(|w| (w[0].damping > 0.0) != (w[1].damping > 0.0))
+        .map(|w| {
+            let t = w[0].damping / (w[0].damping - w[1].damping);
+            let v = w[0].speed + t * (w[1].speed - w[0].speed);
+            (v, if w[0].damping > 0.0 { 1 } else { -1 })
+        })
+        .collect()
+}
+
 #[test]
-fn explore_hump() {
-    let wing = TelescopicWing::table1(13.5);
-    for family in [ModeFamily::Polynomial, ModeFamily::BeamEigen] {
-        let modes = ModeSet { family, bending: 6, torsion: 6 };
-        for p in [0.10, 0.11, 0.15] {
-            let modal = assemble(&telescopic(&wing, p).unwrap(), &modes, &Damping::None).unwrap();
-            for (name, aero) in [("qs", quasi_steady()), ("th", theodorsen())] {
-                let flight = Flight::linspace(1.225, 0.5, 60.0, 500);
-                let r = solve_state(&modal, &aero, &flight, &SolverSettings::default()).unwrap();
-                let names: Vec<String> = r.mode_names.iter().map(|n| n.to_string()).collect();
-                println!("{family:?} p={p} {name} names={names:?} flutter={:?}", r.flutter.map(|f| f.speed));
-                for c in &r.crossings {
-                    println!("   {:?} mode {} {} at {:.3} m/s, {:.3} rad/s", c.kind, c.mode, names[c.mode], c.speed, c.frequency_rad_s);
-                }
-            }
-        }
+fn section4_hump_mode_has_two_onsets_and_a_restabilisation() {
+    // The 1T mode goes unstable near 15.7 m/s, restabilises near 18.2 m/s and goes unstable
+    // again near 20.1 m/s. Reference: an independent dense sweep (0.005 m/s steps over
+    // 14-22 m/s) whose damping sign changes are interpolated linearly, no refinement.
+    let modal = section4_hump_state();
+    let settings = SolverSettings::default();
+    let r = solve_state(&modal, &quasi_steady(), &Flight::linspace(1.225, 0.5, 60.0, 500), &settings)
+        .unwrap();
+    let hump: Vec<_> = r.crossings.iter().filter(|c| c.speed < 25.0).collect();
+    assert_eq!(hump.len(), 3, "{:?}", r.crossings);
+    let mode = hump[0].mode;
+    assert!(hump.iter().all(|c| c.mode == mode));
+    assert_eq!(r.mode_names[mode].to_string(), "1T");
+    let kinds: Vec<CrossingKind> = hump.iter().map(|c| c.kind).collect();
+    assert_eq!(
+        kinds,
+        [CrossingKind::Onset, CrossingKind::Restabilisation, CrossingKind::Onset]
+    );
+    assert_eq!(r.flutter, Some(*hump[0]));
+    let dense = solve_state(&modal, &quasi_steady(), &Flight::linspace(1.225, 14.0, 22.0, 1601), &settings)
+        .unwrap();
+    let reference = grid_crossings(&dense, mode);
+    assert_eq!(reference.iter().map(|c| c.1).collect::<Vec<_>>(), [1, -1, 1]);
+    for (c, (v, _)) in hump.iter().zip(&reference) {
+        assert!((c.speed - v).abs() < 2e-3, "{} vs dense {v}", c.speed);
     }
+    for (got, want) in hump.iter().zip([15.7, 18.2, 20.1]) {
+        assert!((got.speed - want).abs() < 0.05, "{} vs {want}", got.speed);
+    }
+}
+
+#[test]
+fn hump_crossings_reach_the_summary_and_the_f06_reads_back() {
+    use pipeline::results::nastran::{F06Heading, flutter_summary_f06, read_flutter_summary_f06};
+    let r = solve_state(
+        &section4_hump_state(),
+        &quasi_steady(),
+        &Flight::linspace(1.225, 0.5, 60.0, 500),
+        &SolverSettings::default(),
+    )
+    .unwrap();
+    let heading = F06Heading {
+        title: "section 4, p = 0.15".into(),
+        subcase: 1,
+        mach: 0.0,
+        density_ratio: 1.0,
+    };
+    let back = read_flutter_summary_f06(&flutter_summary_f06(&heading, &r.points));
+    assert_eq!(back.len(), 12);
+    // The 1T mode's table changes the sign of g (NASTRAN: negative is stable) where the
+    // solver's crossings are.
+    let mode = r.flutter.unwrap().mode;
+    let (point, rows) = &back[mode];
+    assert_eq!(*point, mode + 1);
+    assert_eq!(rows.len(), 500);
+    let flips = rows
+        .windows(2)
+        .filter(|w| w[0][4] > 0.0 && w[1][4] > 0.0 && (w[0][3] < 0.0) != (w[1][3] < 0.0))
+        .count();
+    let of_mode = r.crossings.iter().filter(|c| c.mode == mode).count();
+    assert_eq!(flips, of_mode);
 }
 
 fn names(modal: &ModalModel) -> Vec<String> {
