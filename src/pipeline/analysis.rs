@@ -90,7 +90,8 @@ fn mach_warnings(cs: &CompressibilitySettings, states: &[SolvedState]) -> Vec<St
         .iter()
         .filter_map(|s| {
             let f = s.result.flutter?;
-            cs.mach_warning(f.speed).map(|w| format!("p = {}: {w}", s.p))
+            cs.mach_warning(f.speed)
+                .map(|w| format!("p = {}: {w}", s.p))
         })
         .collect()
 }

@@ -134,7 +134,9 @@ pub fn read_flutter_summary_f06(text: &str) -> Vec<(usize, Vec<F06Row>)> {
             continue;
         }
         lines.next(); // configuration
-        let Some(point_line) = lines.next() else { break };
+        let Some(point_line) = lines.next() else {
+            break;
+        };
         let point: usize = point_line
             .split_whitespace()
             .nth(2)
@@ -144,8 +146,13 @@ pub fn read_flutter_summary_f06(text: &str) -> Vec<(usize, Vec<F06Row>)> {
         lines.next(); // column heading
         let mut rows = Vec::new();
         for l in lines.by_ref() {
-            let v: Vec<f64> = l.split_whitespace().filter_map(|s| s.parse().ok()).collect();
-            let Ok(row) = <F06Row>::try_from(v) else { break };
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .filter_map(|s| s.parse().ok())
+                .collect();
+            let Ok(row) = <F06Row>::try_from(v) else {
+                break;
+            };
             rows.push(row);
         }
         out.push((point, rows));
@@ -183,7 +190,10 @@ mod tests {
         let pts: Vec<VgPoint> = (1..=5)
             .flat_map(|i| {
                 let v = 10.0 * i as f64;
-                [point(0, v, 0.02 * i as f64, 6.0), point(1, v, 0.1 - 0.03 * i as f64, 20.0)]
+                [
+                    point(0, v, 0.02 * i as f64, 6.0),
+                    point(1, v, 0.1 - 0.03 * i as f64, 20.0),
+                ]
             })
             .collect();
         let h = F06Heading {
@@ -202,7 +212,10 @@ mod tests {
                 let pt = pts[2 * i + mode];
                 let want = f06_row(&pt);
                 for (a, b) in r.iter().zip(want) {
-                    assert!((a - b).abs() <= 1e-7 * b.abs().max(1e-4), "{r:?} vs {want:?}");
+                    assert!(
+                        (a - b).abs() <= 1e-7 * b.abs().max(1e-4),
+                        "{r:?} vs {want:?}"
+                    );
                 }
                 // g = −2ζ/√(1 − ζ²).
                 let z = pt.damping;

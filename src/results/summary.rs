@@ -129,14 +129,17 @@ mod tests {
         );
         assert_eq!(
             crate::results::read_rows::<SummaryRow>(dir.path()).unwrap(),
-            [row.clone()]
+            std::slice::from_ref(&row)
         );
         let second = SummaryRow {
             crossing_kind: Some(CrossingKind::Restabilisation),
             is_flutter: false,
             ..row.clone()
         };
-        let next = SummaryRow { p: 0.1, ..row.clone() };
+        let next = SummaryRow {
+            p: 0.1,
+            ..row.clone()
+        };
         let rows = [row.clone(), second, next.clone()];
         assert_eq!(one_per_state(&rows), [row, next]);
     }

@@ -16,6 +16,7 @@ mod physics_tracking;
 mod physics_validation;
 mod plot_html;
 mod plot_render;
+mod results_crossings;
 mod runner_openfoam;
 mod runner_supervise;
 mod stages_engine;

@@ -67,8 +67,13 @@ fn section4_hump_mode_has_two_onsets_and_a_restabilisation() {
     // 14-22 m/s) whose damping sign changes are interpolated linearly, no refinement.
     let modal = section4_hump_state();
     let settings = SolverSettings::default();
-    let r = solve_state(&modal, &quasi_steady(), &Flight::linspace(1.225, 0.5, 60.0, 500), &settings)
-        .unwrap();
+    let r = solve_state(
+        &modal,
+        &quasi_steady(),
+        &Flight::linspace(1.225, 0.5, 60.0, 500),
+        &settings,
+    )
+    .unwrap();
     let hump: Vec<_> = r.crossings.iter().filter(|c| c.speed < 25.0).collect();
     assert_eq!(hump.len(), 3, "{:?}", r.crossings);
     let mode = hump[0].mode;
@@ -77,13 +82,25 @@ fn section4_hump_mode_has_two_onsets_and_a_restabilisation() {
     let kinds: Vec<CrossingKind> = hump.iter().map(|c| c.kind).collect();
     assert_eq!(
         kinds,
-        [CrossingKind::Onset, CrossingKind::Restabilisation, CrossingKind::Onset]
+        [
+            CrossingKind::Onset,
+            CrossingKind::Restabilisation,
+            CrossingKind::Onset
+        ]
     );
     assert_eq!(r.flutter, Some(*hump[0]));
-    let dense = solve_state(&modal, &quasi_steady(), &Flight::linspace(1.225, 14.0, 22.0, 1601), &settings)
-        .unwrap();
+    let dense = solve_state(
+        &modal,
+        &quasi_steady(),
+        &Flight::linspace(1.225, 14.0, 22.0, 1601),
+        &settings,
+    )
+    .unwrap();
     let reference = grid_crossings(&dense, mode);
-    assert_eq!(reference.iter().map(|c| c.1).collect::<Vec<_>>(), [1, -1, 1]);
+    assert_eq!(
+        reference.iter().map(|c| c.1).collect::<Vec<_>>(),
+        [1, -1, 1]
+    );
     for (c, (v, _)) in hump.iter().zip(&reference) {
         assert!((c.speed - v).abs() < 2e-3, "{} vs dense {v}", c.speed);
     }
@@ -161,13 +178,19 @@ fn goland_modes_are_named_in_the_order_of_their_uncoupled_frequencies() {
     let l = w.semi_span;
     let bending = [1.8751, 4.6941, 7.8548, 10.9955]
         .map(|bl: f64| bl * bl * (w.ei / (w.mass_per_length * l.powi(4))).sqrt());
-    let torsion = [1.0, 3.0, 5.0, 7.0].map(|m: f64| m * PI / 2.0 * (w.gj / w.pitch_inertia).sqrt() / l);
+    let torsion =
+        [1.0, 3.0, 5.0, 7.0].map(|m: f64| m * PI / 2.0 * (w.gj / w.pitch_inertia).sqrt() / l);
     assert!(rel(bending[0], 49.5) < 0.005 && rel(torsion[0], 87.1) < 0.005);
     let mut all: Vec<(f64, String)> = bending
         .iter()
         .enumerate()
         .map(|(i, &f)| (f, format!("{}B", i + 1)))
-        .chain(torsion.iter().enumerate().map(|(i, &f)| (f, format!("{}T", i + 1))))
+        .chain(
+            torsion
+                .iter()
+                .enumerate()
+                .map(|(i, &f)| (f, format!("{}T", i + 1))),
+        )
         .collect();
     all.sort_by(|a, b| a.0.total_cmp(&b.0));
     let expected: Vec<String> = all.into_iter().map(|(_, n)| n).collect();
@@ -199,8 +222,13 @@ fn telescopic_wing_modes_are_named_for_every_extension() {
 #[test]
 fn goland_flutter_is_the_1t_mode_in_the_state_result() {
     let flight = Flight::linspace(1.225, 20.0, 200.0, 61);
-    let r = solve_state(&goland_modal(2), &theodorsen(), &flight, &SolverSettings::default())
-        .unwrap();
+    let r = solve_state(
+        &goland_modal(2),
+        &theodorsen(),
+        &flight,
+        &SolverSettings::default(),
+    )
+    .unwrap();
     let f = r.flutter.unwrap();
     assert_eq!(f.kind, CrossingKind::Onset);
     assert_eq!(r.mode_names[f.mode].to_string(), "1T");
@@ -246,13 +274,20 @@ fn prandtl_glauert_divergence_matches_the_hand_computation() {
     let settings = SolverSettings::default();
     let pg = compressible(quasi_steady(), Compressibility::PrandtlGlauert);
     let r = solve_state(&modal, &pg, &flight, &settings).unwrap();
-    assert!(rel(r.divergence.unwrap(), hand) < 1e-6, "{:?} vs {hand}", r.divergence);
+    assert!(
+        rel(r.divergence.unwrap(), hand) < 1e-6,
+        "{:?} vs {hand}",
+        r.divergence
+    );
     assert!(rel(r.divergence_static.unwrap(), hand) < 1e-9);
     // Without the correction the same settings give V0 and the plain strip theory's numbers.
     let none = compressible(quasi_steady(), Compressibility::None);
     let r0 = solve_state(&modal, &none, &flight, &settings).unwrap();
     assert!(rel(r0.divergence.unwrap(), v0) < 1e-6);
-    assert_eq!(r0, solve_state(&modal, &quasi_steady(), &flight, &settings).unwrap());
+    assert_eq!(
+        r0,
+        solve_state(&modal, &quasi_steady(), &flight, &settings).unwrap()
+    );
 }
 
 #[test]
@@ -263,7 +298,11 @@ fn prandtl_glauert_flutter_is_consistent_with_its_own_mach_number() {
     let flight = Flight::linspace(1.225, 20.0, 200.0, 61);
     let settings = SolverSettings::default();
     let pg = compressible(theodorsen(), Compressibility::PrandtlGlauert);
-    let vf = solve_state(&modal, &pg, &flight, &settings).unwrap().flutter.unwrap().speed;
+    let vf = solve_state(&modal, &pg, &flight, &settings)
+        .unwrap()
+        .flutter
+        .unwrap()
+        .speed;
     let incompressible = solve_state(&modal, &theodorsen(), &flight, &settings)
         .unwrap()
         .flutter
@@ -276,6 +315,9 @@ fn prandtl_glauert_flutter_is_consistent_with_its_own_mach_number() {
         },
         ..theodorsen()
     };
-    let check = solve_state(&modal, &scaled, &flight, &settings).unwrap().flutter.unwrap();
+    let check = solve_state(&modal, &scaled, &flight, &settings)
+        .unwrap()
+        .flutter
+        .unwrap();
     assert!(rel(check.speed, vf) < 1e-6, "{} vs {vf}", check.speed);
 }

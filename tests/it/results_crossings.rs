@@ -1,0 +1,79 @@
+//! The analytical results as files: mode names, every crossing and the compressibility
+//! warning in `flutter_summary.csv`, `summary.json` and `flutter_summary.f06`, read back.
+
+use std::path::Path;
+
+use pipeline::pipeline::analysis;
+use pipeline::results::nastran::read_flutter_summary_f06;
+use pipeline::results::summary::{CrossingKind, one_per_state};
+use pipeline::results::{Summary, SummaryRow, read_json, read_rows};
+use pipeline::spec::Spec;
+
+use crate::util::shipped;
+
+fn goland_spec(extra: &str, speeds_to: f64) -> Result<Spec, String> {
+    let text = std::fs::read_to_string(shipped("goland.yaml")).unwrap();
+    let text = text
+        .replace(
+            "    model: theodorsen\n",
+            &format!("    model: theodorsen\n{extra}"),
+        )
+        .replace("to: 200.0", &format!("to: {speeds_to:?}"));
+    Spec::parse(&text, Path::new("goland.yaml")).map_err(|e| e.to_string())
+}
+
+#[test]
+fn goland_results_name_the_flutter_mode_and_warn_about_mach() {
+    let spec = goland_spec("", 200.0).unwrap();
+    let results = analysis::sweep(&spec).unwrap();
+    // 137 m/s is Mach 0.40 at 340.3 m/s, with an incompressible slope.
+    let warnings = &results[0].warnings;
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("Mach 0.40"), "{}", warnings[0]);
+    let dir = tempfile::tempdir().unwrap();
+    let written = analysis::write(dir.path(), &spec, &results).unwrap();
+    let rows: Vec<SummaryRow> = read_rows(dir.path()).unwrap();
+    let states = one_per_state(&rows);
+    assert_eq!(states.len(), 1);
+    assert_eq!(states[0].critical_mode.as_deref(), Some("1T"));
+    assert_eq!(states[0].critical_mode_index, Some(1));
+    let flutter: Vec<&SummaryRow> = rows.iter().filter(|r| r.is_flutter).collect();
+    assert_eq!(flutter.len(), 1);
+    assert_eq!(flutter[0].crossing_kind, Some(CrossingKind::Onset));
+    assert_eq!(flutter[0].crossing_speed_m_s, flutter[0].flutter_speed_m_s);
+    let summary: Summary = read_json(&written.summary_json).unwrap();
+    assert_eq!(summary.variants[0].warnings, *warnings);
+    assert_eq!(summary.variants[0].crossings.len(), rows.len());
+    assert!(
+        summary.variants[0]
+            .crossings
+            .iter()
+            .any(|c| c.is_flutter && c.mode == "1T")
+    );
+    let f06 = std::fs::read_to_string(&written.f06).unwrap();
+    let pages = read_flutter_summary_f06(&f06);
+    assert_eq!(pages.len(), 8);
+    assert!(pages.iter().all(|(_, rows)| rows.len() == 361));
+}
+
+#[test]
+fn prandtl_glauert_removes_the_warning_and_lowers_the_flutter_speed() {
+    let plain = analysis::sweep(&goland_spec("", 200.0).unwrap()).unwrap();
+    let pg = "    compressibility: prandtl_glauert\n    speed_of_sound: 340.3\n";
+    let corrected = analysis::sweep(&goland_spec(pg, 200.0).unwrap()).unwrap();
+    assert!(corrected[0].warnings.is_empty());
+    let speed = |r: &[analysis::VariantResult]| r[0].states[0].result.flutter.unwrap().speed;
+    assert!(speed(&corrected) < speed(&plain));
+}
+
+#[test]
+fn prandtl_glauert_above_mach_0_7_is_a_spec_error() {
+    let pg = "    compressibility: prandtl_glauert\n";
+    // 0.7 × 340.3 = 238.2 m/s.
+    assert!(goland_spec(pg, 238.0).is_ok());
+    let err = goland_spec(pg, 250.0).unwrap_err();
+    assert!(err.contains("aero[0].compressibility"), "{err}");
+    assert!(err.contains("Mach 0.7"), "{err}");
+    let err = goland_spec("    speed_of_sound: -1.0\n", 200.0).unwrap_err();
+    assert!(err.contains("aero[0].speed_of_sound"), "{err}");
+}
