@@ -12,7 +12,7 @@ use pipeline::spec::Spec;
 use crate::util::shipped;
 
 fn goland_spec(extra: &str, speeds_to: f64) -> Result<Spec, String> {
-    let text = std::fs::read_to_string(shipped("goland.yaml")).unwrap();
+    let text = std::fs::read_to_string(shipped("goland")).unwrap();
     let text = text
         .replace(
             "    model: theodorsen\n",
