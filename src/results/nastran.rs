@@ -211,11 +211,10 @@ mod tests {
             for (i, r) in rows.iter().enumerate() {
                 let pt = pts[2 * i + mode];
                 let want = f06_row(&pt);
-                for (a, b) in r.iter().zip(want) {
-                    assert!(
-                        (a - b).abs() <= 1e-7 * b.abs().max(1e-4),
-                        "{r:?} vs {want:?}"
-                    );
+                // KFREQ has 4 decimals (as NASTRAN prints it), the others 8 digits.
+                assert!((r[0] - want[0]).abs() <= 5e-5, "{r:?} vs {want:?}");
+                for (a, b) in r[1..].iter().zip(&want[1..]) {
+                    assert!((a - b).abs() <= 1e-7 * b.abs(), "{r:?} vs {want:?}");
                 }
                 // g = −2ζ/√(1 − ζ²).
                 let z = pt.damping;
