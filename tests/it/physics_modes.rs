@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 
 use pipeline::physics::aero::{
-    AeroModel, AeroSettings, Compressibility, CompressibilitySettings, CompressibleSettings,
-    LiftSlope, TheodorsenFunction, prandtl_glauert_factor,
+    AeroSettings, Compressibility, CompressibilitySettings, CompressibleSettings, LiftSlope,
+    TheodorsenFunction, prandtl_glauert_factor,
 };
 use pipeline::physics::flutter::{CrossingKind, Flight, SolverSettings, StateResult, solve_state};
 use pipeline::physics::structure::{
@@ -13,24 +13,12 @@ use pipeline::physics::structure::{
     telescopic, uniform,
 };
 
+use crate::physics_validation::{goland, quasi_steady};
 use crate::util::rel;
 
+// Theodorsen strip theory with the exact C(k) and slope 2π.
 fn theodorsen() -> AeroSettings {
-    AeroSettings {
-        model: AeroModel::Theodorsen {
-            function: TheodorsenFunction::Exact,
-        },
-        lift_slope: LiftSlope::Constant { value: 2.0 * PI },
-        time: None,
-    }
-}
-
-fn quasi_steady() -> AeroSettings {
-    AeroSettings {
-        model: AeroModel::QuasiSteady { m_theta_dot: -1.2 },
-        lift_slope: LiftSlope::Constant { value: 2.0 * PI },
-        time: None,
-    }
+    crate::physics_validation::theodorsen(TheodorsenFunction::Exact)
 }
 
 // The paper's section-4 telescopic wing (Table 1, S = 13.5 m) at p = 0.15 with 6 bending and
@@ -143,21 +131,6 @@ fn hump_crossings_reach_the_summary_and_the_f06_reads_back() {
 
 fn names(modal: &ModalModel) -> Vec<String> {
     mode_names(modal).iter().map(ToString::to_string).collect()
-}
-
-// Goland wing (Goland & Luke 1948): 6.096 m × 1.8288 m, EA 33 %, CG 43 %.
-fn goland() -> UniformWing {
-    let c = 1.8288;
-    UniformWing {
-        semi_span: 6.096,
-        chord: c,
-        x_f: 0.33 * c,
-        mass_per_length: 35.71,
-        x_cg: 0.43 * c,
-        pitch_inertia: 8.64,
-        ei: 9.77e6,
-        gj: 0.987e6,
-    }
 }
 
 fn goland_modal(n: usize) -> ModalModel {

@@ -16,7 +16,7 @@ use pipeline::physics::structure::{
 
 use crate::util::rel;
 
-fn theodorsen(function: TheodorsenFunction) -> AeroSettings {
+pub(crate) fn theodorsen(function: TheodorsenFunction) -> AeroSettings {
     AeroSettings {
         model: AeroModel::Theodorsen { function },
         lift_slope: LiftSlope::Constant { value: 2.0 * PI },
@@ -24,7 +24,7 @@ fn theodorsen(function: TheodorsenFunction) -> AeroSettings {
     }
 }
 
-fn quasi_steady() -> AeroSettings {
+pub(crate) fn quasi_steady() -> AeroSettings {
     AeroSettings {
         model: AeroModel::QuasiSteady { m_theta_dot: -1.2 },
         lift_slope: LiftSlope::Constant { value: 2.0 * PI },
@@ -33,7 +33,7 @@ fn quasi_steady() -> AeroSettings {
 }
 
 // Goland wing (Goland 1945; Goland & Luke 1948): 6.096 m × 1.8288 m, EA 33 %, CG 43 %.
-fn goland() -> UniformWing {
+pub(crate) fn goland() -> UniformWing {
     let c = 1.8288;
     UniformWing {
         semi_span: 6.096,
