@@ -339,6 +339,7 @@ fn print_cfd_summary(path: &Path) -> Result<()> {
 /// else about ten per variant.
 fn print_summary(path: &Path) -> Result<()> {
     let rows: Vec<SummaryRow> = read_rows(path)?;
+    let rows = pipeline::results::summary::one_per_state(&rows);
     println!(
         "{:<18} {:>6} {:>9} {:>11} {:>9} {:>11} {:>9} {:>5}",
         "variant", "p", "span m", "V_F m/s", "f_F Hz", "V_div m/s", "dV_F %", "mode"
@@ -361,7 +362,7 @@ fn print_summary(path: &Path) -> Result<()> {
                 opt(r.flutter_frequency_hz, 3),
                 opt(r.divergence_speed_m_s, 3),
                 opt(r.change_from_baseline_pct, 2),
-                r.critical_mode.map_or("-".to_string(), |m| m.to_string())
+                r.critical_mode.as_deref().unwrap_or("-")
             );
         }
     }

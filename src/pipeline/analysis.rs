@@ -3,12 +3,15 @@
 
 use serde::Serialize;
 
+use crate::physics::aero::{AeroError, CompressibilitySettings, CompressibleSettings};
 use crate::physics::flutter::{self, FlutterError, StateInput, StateResult};
 use crate::physics::structure::StructureError;
 use crate::pipeline::model;
 use crate::pipeline::setup::FlutterSetup;
-use crate::results::summary::change_pct;
-use crate::results::{FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow};
+use crate::results::summary::{change_pct, one_per_state};
+use crate::results::{
+    CrossingSummary, FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow,
+};
 
 /// Errors of the flutter stage, naming the variant and state.
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +25,14 @@ pub enum AnalysisError {
         p: f64,
         /// Cause.
         source: StructureError,
+    },
+    /// The compressibility model refuses the variant's speeds.
+    #[error("variant `{variant}`: compressibility: {source}")]
+    Compressibility {
+        /// Variant name.
+        variant: String,
+        /// Cause.
+        source: AeroError,
     },
     /// The p-k solution of a state failed.
     #[error("variant `{variant}`, p = {p}: flutter: {source}")]
@@ -53,6 +64,21 @@ pub struct VariantResult {
     pub variant: String,
     /// States in the order of the spec's morph range.
     pub states: Vec<SolvedState>,
+    /// Warnings about the validity of the results (e.g. a flutter speed above Mach 0.3 with an
+    /// incompressible slope), for the terminal and `summary.json`.
+    pub warnings: Vec<String>,
+}
+
+// A warning per state whose flutter speed lies above Mach 0.3 with an incompressible slope.
+fn mach_warnings(cs: &CompressibilitySettings, states: &[SolvedState]) -> Vec<String> {
+    states
+        .iter()
+        .filter_map(|s| {
+            let f = s.result.flutter?;
+            cs.mach_warning(f.speed)
+                .map(|w| format!("p = {}: {w}", s.p))
+        })
+        .collect()
 }
 
 /// Solve every variant at every morph state of the setup.
@@ -73,8 +99,18 @@ pub fn sweep(setup: &FlutterSetup) -> Result<Vec<VariantResult>, AnalysisError> 
     }
     let mut out = Vec::with_capacity(setup.variants.len());
     for a in &setup.variants {
-        let aero = a.settings(None);
-        let inputs: Vec<StateInput> = modals
+        let cs = a.compressibility;
+        let max_speed = setup.flight.speeds.iter().copied().fold(0.0, f64::max);
+        cs.check(max_speed)
+            .map_err(|source| AnalysisError::Compressibility {
+                variant: a.name.clone(),
+                source,
+            })?;
+        let aero = CompressibleSettings {
+            strip: a.settings(None),
+            compressibility: cs,
+        };
+        let inputs: Vec<StateInput<CompressibleSettings>> = modals
             .iter()
             .map(|m| StateInput {
                 modal: m.clone(),
@@ -97,13 +133,18 @@ pub fn sweep(setup: &FlutterSetup) -> Result<Vec<VariantResult>, AnalysisError> 
         }
         out.push(VariantResult {
             variant: a.name.clone(),
+            warnings: mach_warnings(&cs, &states)
+                .into_iter()
+                .map(|w| format!("variant `{}`, {w}", a.name))
+                .collect(),
             states,
         });
     }
     Ok(out)
 }
 
-/// Rows of `flutter_summary.csv`; the baseline of each variant is its first state.
+/// Rows of `flutter_summary.csv` (a row per crossing, or one without a crossing); the
+/// baseline of each variant is its first state.
 pub fn summary_rows(results: &[VariantResult]) -> Vec<SummaryRow> {
     let mut rows = Vec::new();
     for v in results {
@@ -112,26 +153,60 @@ pub fn summary_rows(results: &[VariantResult]) -> Vec<SummaryRow> {
             .first()
             .and_then(|s| s.result.flutter.map(|f| f.speed));
         for s in &v.states {
-            let f = s.result.flutter;
-            rows.push(SummaryRow {
-                variant: v.variant.clone(),
-                p: s.p,
-                span_m: s.span_m,
-                flutter_speed_m_s: f.map(|f| f.speed),
-                flutter_frequency_hz: f.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
-                flutter_frequency_rad_s: f.map(|f| f.frequency_rad_s),
-                flutter_k: f.map(|f| f.k),
-                divergence_speed_m_s: s.result.divergence,
-                critical_mode: f.map(|f| f.mode),
-                change_from_baseline_pct: match (f, base) {
-                    (Some(f), Some(b)) => Some(change_pct(f.speed, b)),
-                    _ => None,
-                },
-                unconverged_points: s.result.unconverged,
-            });
+            let state = state_row(&v.variant, s, base);
+            if s.result.crossings.is_empty() {
+                rows.push(state);
+                continue;
+            }
+            for c in &s.result.crossings {
+                rows.push(SummaryRow {
+                    crossing_kind: Some(c.kind),
+                    crossing_mode: Some(mode_name(&s.result, c.mode)),
+                    crossing_mode_index: Some(c.mode),
+                    crossing_speed_m_s: Some(c.speed),
+                    crossing_frequency_hz: Some(c.frequency_rad_s / std::f64::consts::TAU),
+                    is_flutter: s.result.flutter.as_ref() == Some(c),
+                    ..state.clone()
+                });
+            }
         }
     }
     rows
+}
+
+// The name of mode `r` of a state ("1B", …).
+fn mode_name(r: &StateResult, mode: usize) -> String {
+    r.mode_names
+        .get(mode)
+        .map_or_else(|| mode.to_string(), ToString::to_string)
+}
+
+// The state columns of a `flutter_summary.csv` row (no crossing).
+fn state_row(variant: &str, s: &SolvedState, base: Option<f64>) -> SummaryRow {
+    let f = s.result.flutter;
+    SummaryRow {
+        variant: variant.to_string(),
+        p: s.p,
+        span_m: s.span_m,
+        flutter_speed_m_s: f.map(|f| f.speed),
+        flutter_frequency_hz: f.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+        flutter_frequency_rad_s: f.map(|f| f.frequency_rad_s),
+        flutter_k: f.map(|f| f.k),
+        divergence_speed_m_s: s.result.divergence,
+        critical_mode: f.map(|f| mode_name(&s.result, f.mode)),
+        critical_mode_index: f.map(|f| f.mode),
+        change_from_baseline_pct: match (f, base) {
+            (Some(f), Some(b)) => Some(change_pct(f.speed, b)),
+            _ => None,
+        },
+        unconverged_points: s.result.unconverged,
+        crossing_kind: None,
+        crossing_mode: None,
+        crossing_mode_index: None,
+        crossing_speed_m_s: None,
+        crossing_frequency_hz: None,
+        is_flutter: false,
+    }
 }
 
 /// Rows of `vg.csv` (long form).
@@ -157,6 +232,14 @@ pub fn vg_rows(results: &[VariantResult]) -> Vec<VgRow> {
     rows
 }
 
+// The rows of one variant.
+fn mine(rows: &[SummaryRow], variant: &str) -> Vec<SummaryRow> {
+    rows.iter()
+        .filter(|r| r.variant == variant)
+        .cloned()
+        .collect()
+}
+
 /// Paths of the written result files.
 #[derive(Debug, Clone)]
 pub struct Written {
@@ -166,6 +249,27 @@ pub struct Written {
     pub vg_csv: std::path::PathBuf,
     /// `summary.json`.
     pub summary_json: std::path::PathBuf,
+    /// `flutter_summary.f06`: the first state of each variant as NASTRAN SOL 145 flutter
+    /// summary pages (a subcase per variant).
+    pub f06: std::path::PathBuf,
+}
+
+/// The NASTRAN-like flutter summary of the first state of every variant (subcase i + 1 is
+/// variant i).
+pub fn f06_text(name: &str, results: &[VariantResult]) -> String {
+    use crate::results::nastran::{F06Heading, flutter_summary_f06};
+    let mut text = String::new();
+    for (i, v) in results.iter().enumerate() {
+        let Some(s) = v.states.first() else { continue };
+        let heading = F06Heading {
+            title: format!("{} {} p = {}", name, v.variant, s.p),
+            subcase: i as u32 + 1,
+            mach: 0.0,
+            density_ratio: 1.0,
+        };
+        text.push_str(&flutter_summary_f06(&heading, &s.result.points));
+    }
+    text
 }
 
 /// Write `flutter_summary.csv`, `vg.csv` and `summary.json` into `results_dir`; `inputs` is
@@ -182,7 +286,14 @@ pub fn write<S: Serialize>(
         summary_csv: crate::results::write_rows(results_dir, &rows)?,
         vg_csv: crate::results::write_rows(results_dir, &vg_rows(results))?,
         summary_json: results_dir.join(Summary::<()>::FILE),
+        f06: results_dir.join("flutter_summary.f06"),
     };
+    crate::atomic::write_str(&written.f06, &f06_text(name, results)).map_err(|source| {
+        crate::results::ResultsError::Write {
+            path: written.f06.clone(),
+            source,
+        }
+    })?;
     let variants = results
         .iter()
         .map(|v| {
@@ -199,11 +310,12 @@ pub fn write<S: Serialize>(
                     })
                     .unwrap_or_default(),
                 baseline_lift_slope: first.map(|r| r.lift_slope),
-                states: rows
+                states: one_per_state(&mine(&rows, &v.variant)),
+                crossings: mine(&rows, &v.variant)
                     .iter()
-                    .filter(|r| r.variant == v.variant)
-                    .cloned()
+                    .filter_map(CrossingSummary::of_row)
                     .collect(),
+                warnings: v.warnings.clone(),
             }
         })
         .collect();

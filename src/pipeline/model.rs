@@ -165,6 +165,19 @@ pub fn aero_model(a: &AeroSpec) -> AeroModel {
     }
 }
 
+/// The compressibility model of a variant (default none, sea-level speed of sound).
+pub fn compressibility(a: &AeroSpec) -> crate::physics::aero::CompressibilitySettings {
+    use crate::physics::aero::{Compressibility, SEA_LEVEL_SPEED_OF_SOUND};
+    use crate::spec::aero::CompressibilitySpec;
+    crate::physics::aero::CompressibilitySettings {
+        model: match a.compressibility {
+            CompressibilitySpec::None => Compressibility::None,
+            CompressibilitySpec::PrandtlGlauert => Compressibility::PrandtlGlauert,
+        },
+        speed_of_sound: a.speed_of_sound.unwrap_or(SEA_LEVEL_SPEED_OF_SOUND),
+    }
+}
+
 /// The flight condition.
 pub fn flight(spec: &Spec) -> Flight {
     Flight {

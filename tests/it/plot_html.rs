@@ -160,9 +160,16 @@ fn state(variant: &str, p: f64, span_m: f64) -> SummaryRow {
         flutter_frequency_rad_s: Some(1.2 * std::f64::consts::TAU),
         flutter_k: Some(0.1),
         divergence_speed_m_s: Some(40.0),
-        critical_mode: Some(1),
+        critical_mode: Some("1T".into()),
+        critical_mode_index: Some(1),
         change_from_baseline_pct: Some(0.0),
         unconverged_points: 0,
+        crossing_kind: None,
+        crossing_mode: None,
+        crossing_mode_index: None,
+        crossing_speed_m_s: None,
+        crossing_frequency_hz: None,
+        is_flutter: false,
     }
 }
 

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::physics::aero::{AeroModel, AeroSettings, LiftSlope};
+use crate::physics::aero::{AeroModel, AeroSettings, CompressibilitySettings, LiftSlope};
 use crate::physics::flutter::{Flight, SolverSettings};
 use crate::physics::structure::{
     self, Damping, ModalModel, ModeSet, StructureError, TelescopicWing, TypicalSection, UniformWing,
@@ -33,6 +33,8 @@ pub struct Variant {
     pub model: AeroModel,
     /// The lift-curve slope model.
     pub lift_slope: LiftSlope,
+    /// Compressibility (none or Prandtl-Glauert) and the speed of sound.
+    pub compressibility: CompressibilitySettings,
 }
 
 impl Variant {
@@ -84,6 +86,7 @@ impl FlutterSetup {
                     name: a.name.clone(),
                     model: model::aero_model(a),
                     lift_slope: model::lift_slope(a),
+                    compressibility: model::compressibility(a),
                 })
                 .collect(),
             flight: model::flight(spec),

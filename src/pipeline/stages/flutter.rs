@@ -60,6 +60,9 @@ impl Stage for Analytical<'_> {
         let t0 = std::time::Instant::now();
         let results = analysis::sweep(&setup.flutter).map_err(failed)?;
         let solve_seconds = t0.elapsed().as_secs_f64();
+        for w in results.iter().flat_map(|v| &v.warnings) {
+            eprintln!("flutter: warning: {w}");
+        }
         let written = analysis::write(
             &self.env.results_dir(),
             &setup.name,
@@ -68,7 +71,7 @@ impl Stage for Analytical<'_> {
             &results,
         )
         .map_err(failed)?;
-        let rows = analysis::summary_rows(&results);
+        let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));
         let first_p = rows.first().map(|r| r.p);
         let out = FlutterOutput {
             solve_seconds,
@@ -86,6 +89,7 @@ impl Stage for Analytical<'_> {
             written.summary_csv,
             written.vg_csv,
             written.summary_json,
+            written.f06,
         ]))
     }
 }

@@ -67,6 +67,7 @@ impl<'a> Report<'a> {
         RunInfo {
             description: setup.description.as_deref(),
             slope_source,
+            mode_names: mode_names(setup),
             provenance: provenance(&self.env, ctx).lines(),
             units,
             ..RunInfo::new(&setup.name)
@@ -104,7 +105,9 @@ impl Stage for Report<'_> {
             let flutter: Vec<FlutterTimeRow> = read_csv(&dir.join("flutter_vs_time.csv"))?;
             pages::cfd::write(&dir, &info, cfd.inputs.morph.duration, &forces, &flutter)
         } else {
-            let summary: Vec<SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
+            let rows: Vec<SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
+            // One row per state (the file has a row per crossing).
+            let summary = crate::results::summary::one_per_state(&rows);
             let vg: Vec<VgRow> = read_csv(&dir.join("vg.csv"))?;
             pages::analytical::write(&dir, &info, &summary, &vg)
         }
@@ -114,4 +117,19 @@ impl Stage for Report<'_> {
             .map_or_else(|_| page.clone(), std::path::Path::to_path_buf);
         Ok(Outputs::of(&ReportOutput { page: rel })?.with_files([page]))
     }
+}
+
+/// The names of the in-vacuo modes ("1B", "1T", …) of the first state (the names follow the
+/// mode shapes, whose order does not change along the sweep).
+fn mode_names(setup: &crate::pipeline::setup::Setup) -> Vec<String> {
+    let f = &setup.flutter;
+    let p = f.extensions.first().copied().unwrap_or(0.0);
+    f.modal_model(p)
+        .map(|m| {
+            crate::physics::structure::mode_names(&m)
+                .iter()
+                .map(ToString::to_string)
+                .collect()
+        })
+        .unwrap_or_default()
 }

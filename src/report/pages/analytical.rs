@@ -81,7 +81,7 @@ pub fn vg_figure(
             speed,
             freq_hz,
             kind: CrossingKind::Onset,
-            mode: summary.critical_mode.filter(|&m| m < n_modes),
+            mode: summary.critical_mode_index.filter(|&m| m < n_modes),
         });
     let crossings = with_flutter_point(curve_crossings(&modes), flutter);
     VgPlot {
@@ -164,7 +164,7 @@ pub fn summary_table(rows: &[SummaryRow], run: &RunInfo<'_>, sweep: bool) -> Tab
         row.extend([
             speed(r.flutter_speed_m_s),
             cell(r.flutter_frequency_hz.map(|x| u.frequency(f, x))),
-            r.critical_mode
+            r.critical_mode_index
                 .map_or("–".into(), |m| mode_label(&run.mode_names, m)),
             speed(r.divergence_speed_m_s),
             r.change_from_baseline_pct
@@ -275,9 +275,16 @@ mod tests {
             flutter_frequency_rad_s: Some(1.2 * std::f64::consts::TAU),
             flutter_k: Some(0.1),
             divergence_speed_m_s: None,
-            critical_mode: Some(1),
+            critical_mode: Some("1T".into()),
+            critical_mode_index: Some(1),
             change_from_baseline_pct: Some(change(p)),
             unconverged_points: 0,
+            crossing_kind: None,
+            crossing_mode: None,
+            crossing_mode_index: None,
+            crossing_speed_m_s: None,
+            crossing_frequency_hz: None,
+            is_flutter: false,
         }
     }
 
