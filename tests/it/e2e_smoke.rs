@@ -1104,7 +1104,8 @@ fn changing_a_flutter_setting_reruns_only_flutter_and_report() {
             .is_some_and(|l| l.starts_with("report: runs (")),
         "{out}"
     );
-    assert!(out.contains("2 stage(s) ran, 7 skipped"), "{out}");
+    let summary = text(&o.stdout);
+    assert!(summary.contains("2 stage(s) ran, 7 skipped"), "{summary}");
 }
 
 // ---- found while writing these tests ---------------------------------------------------------
@@ -1183,6 +1184,7 @@ fn commands_sh_redoes_the_chain_by_hand() {
     );
     let d = scratch("by_hand");
     let copy = d.path().join("case");
+    std::fs::create_dir_all(&copy).unwrap();
     copy_dir(&case.join("dicts"), &copy.join("dicts"));
     std::fs::copy(case.join("commands.sh"), copy.join("commands.sh")).unwrap();
     let o = Command::new("bash")
