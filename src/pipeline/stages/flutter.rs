@@ -45,6 +45,15 @@ pub struct Baseline {
     pub flutter_speed_m_s: Option<f64>,
 }
 
+impl Baseline {
+    fn new(variant: &str, flutter_speed_m_s: Option<f64>) -> Self {
+        Baseline {
+            variant: variant.to_string(),
+            flutter_speed_m_s,
+        }
+    }
+}
+
 impl Stage for Analytical<'_> {
     fn name(&self) -> &str {
         "flutter"
@@ -73,16 +82,12 @@ impl Stage for Analytical<'_> {
         .map_err(failed)?;
         let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));
         let first_p = rows.first().map(|r| r.p);
+        let first = rows.iter().filter(|r| Some(r.p) == first_p);
         let out = FlutterOutput {
             solve_seconds,
             rows: rows.len(),
-            baseline: rows
-                .iter()
-                .filter(|r| Some(r.p) == first_p)
-                .map(|r| Baseline {
-                    variant: r.variant.clone(),
-                    flutter_speed_m_s: r.flutter_speed_m_s,
-                })
+            baseline: first
+                .map(|r| Baseline::new(&r.variant, r.flutter_speed_m_s))
                 .collect(),
         };
         Ok(Outputs::of(&out)?.with_files([
@@ -143,16 +148,12 @@ impl Stage for Coupled<'_> {
         let solve_seconds = t0.elapsed().as_secs_f64();
         let path = crate::results::write_rows(&dir, &rows).map_err(failed)?;
         let first_t = rows.first().map(|r| r.time_s);
+        let first = rows.iter().filter(|r| Some(r.time_s) == first_t);
         let out = FlutterOutput {
             solve_seconds,
             rows: rows.len(),
-            baseline: rows
-                .iter()
-                .filter(|r| Some(r.time_s) == first_t)
-                .map(|r| Baseline {
-                    variant: r.variant.clone(),
-                    flutter_speed_m_s: r.flutter_speed_cfd_m_s,
-                })
+            baseline: first
+                .map(|r| Baseline::new(&r.variant, r.flutter_speed_cfd_m_s))
                 .collect(),
         };
         Ok(Outputs::of(&out)?.with_files([path]))
