@@ -200,21 +200,7 @@ impl Stage for Solve<'_> {
                 last = f.last_time;
             }
         }
-        let reached = foamcase::latest_complete_time(dir, fields)
-            .map_err(failed)?
-            .map(|(t, _)| t);
-        let converged_early = self.stage == FoamStage::Init && reached.is_some_and(|t| t < end);
-        match reached {
-            Some(t) if t >= end - 1e-9 * end.max(1.0) || converged_early => {}
-            other => {
-                return Err(StageError::Failed(format!(
-                    "{}: the solver ended at t = {} without reaching the end time {end} (last complete time {:?})",
-                    ctx.name,
-                    last.map_or("?".into(), |t| t.to_string()),
-                    other
-                )));
-            }
-        }
+        let reached = self.reached(ctx.name, dir, fields, end, last)?;
         let files: Vec<PathBuf> = reached
             .and_then(|t| {
                 foamcase::time_dirs(dir)
@@ -234,6 +220,31 @@ impl Stage for Solve<'_> {
 }
 
 impl Solve<'_> {
+    /// The latest complete time after the solver ended, which must be the end time (the
+    /// steady init may converge before its last iteration); `last` is the solver's last
+    /// logged time, for the message.
+    fn reached(
+        &self,
+        name: &str,
+        dir: &std::path::Path,
+        fields: &[&str],
+        end: f64,
+        last: Option<f64>,
+    ) -> Result<Option<f64>, StageError> {
+        let reached = foamcase::latest_complete_time(dir, fields)
+            .map_err(failed)?
+            .map(|(t, _)| t);
+        let converged_early = self.stage == FoamStage::Init && reached.is_some_and(|t| t < end);
+        match reached {
+            Some(t) if t >= end - 1e-9 * end.max(1.0) || converged_early => Ok(reached),
+            other => Err(StageError::Failed(format!(
+                "{name}: the solver ended at t = {} without reaching the end time {end} (last complete time {:?})",
+                last.map_or("?".into(), |t| t.to_string()),
+                other
+            ))),
+        }
+    }
+
     /// Remove what a fresh start must not see: the later stages' results on this case.
     fn start_afresh(&self, start: f64) -> Result<(), StageError> {
         let l = &self.env.case()?.layout;
