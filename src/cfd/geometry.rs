@@ -79,6 +79,12 @@ pub enum GeometryError {
         "geometry.naca: {0:?} is not a NACA 4-digit designation (expected 4 digits, e.g. \"0012\")"
     )]
     Naca(String),
+    #[error("geometry.naca: {0:?} has zero thickness (its last two digits are the thickness in % of the chord)")]
+    NacaZeroThickness(String),
+    #[error(
+        "geometry.naca: {0:?} gives camber without its position or a position without camber (the first two digits are both zero or both non-zero)"
+    )]
+    NacaCamber(String),
     #[error("geometry.{field}: {value} out of range (expected {expected})")]
     Range {
         field: &'static str,
@@ -105,8 +111,11 @@ impl Naca4 {
         let m = d[0] as f64 / 100.0;
         let p = d[1] as f64 / 10.0;
         let t = (d[2] * 10 + d[3]) as f64 / 100.0;
-        if t == 0.0 || (m > 0.0) != (p > 0.0) {
-            return Err(GeometryError::Naca(s.into()));
+        if t == 0.0 {
+            return Err(GeometryError::NacaZeroThickness(s.into()));
+        }
+        if (m > 0.0) != (p > 0.0) {
+            return Err(GeometryError::NacaCamber(s.into()));
         }
         Ok(Self { m, p, t })
     }

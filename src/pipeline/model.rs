@@ -157,7 +157,7 @@ pub fn aero_model(a: &AeroSpec) -> AeroModel {
             m_theta_dot: a.m_thetadot.unwrap_or(-1.2),
         },
         spec::AeroModel::Theodorsen => AeroModel::Theodorsen {
-            function: match a.theodorsen_function {
+            function: match a.theodorsen_function.unwrap_or_default() {
                 spec::TheodorsenFunction::Exact => TheodorsenFunction::Exact,
                 spec::TheodorsenFunction::Jones => TheodorsenFunction::Jones,
             },

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::Checks;
+use super::check::{Checks, limits, num};
 
 /// One aerodynamic variant.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
@@ -15,9 +15,10 @@ pub struct AeroSpec {
     /// Non-dimensional pitch-damping derivative M_θ̇ (quasi-steady only); default −1.2.
     #[serde(default)]
     pub m_thetadot: Option<f64>,
-    /// Theodorsen function: exact Bessel form or R.T. Jones' approximation.
+    /// Theodorsen function: exact Bessel form (default) or R.T. Jones' approximation
+    /// (Theodorsen only).
     #[serde(default)]
-    pub theodorsen_function: TheodorsenFunction,
+    pub theodorsen_function: Option<TheodorsenFunction>,
     /// Lift-curve slope a_W, per radian; default 2π.
     #[serde(default)]
     pub lift_slope: Option<LiftSlopeSpec>,
@@ -84,19 +85,19 @@ pub(super) fn check_all(variants: &[AeroSpec], c: &mut Checks) {
     }
     for (i, a) in variants.iter().enumerate() {
         let f = format!("aero[{i}]");
-        c.require(
+        if c.require(
             is_variant_name(&a.name),
             format!("{f}.name"),
             "expected a name of letters, digits, `_` or `-`",
-        );
+        ) {
+            c.name_length(&format!("{f}.name"), &a.name);
+        }
         c.require(
             !variants[..i].iter().any(|b| b.name == a.name),
             format!("{f}.name"),
             format!("duplicate variant name `{}`", a.name),
         );
-        if let Some(m) = a.m_thetadot {
-            c.finite(&format!("{f}.m_thetadot"), m);
-        }
+        check_model_settings(c, &f, a);
         if let Some(ls) = &a.lift_slope {
             ls.check(c, &format!("{f}.lift_slope"));
         }
@@ -107,11 +108,11 @@ impl LiftSlopeSpec {
     fn check(&self, c: &mut Checks, lf: &str) {
         match self {
             LiftSlopeSpec::Constant(v) => {
-                c.positive(&format!("{lf}.constant"), *v);
+                slope(c, &format!("{lf}.constant"), *v);
             }
             LiftSlopeSpec::LiftingLine { section } | LiftSlopeSpec::Helmbold { section } => {
                 if let Some(s) = section {
-                    c.positive(lf, *s);
+                    slope(c, lf, *s);
                 }
             }
             LiftSlopeSpec::Table { points } => {
@@ -121,7 +122,40 @@ impl LiftSlopeSpec {
     }
 }
 
-/// A slope table: at least two rows, spans increasing, slopes positive.
+/// Settings of the other model are errors, not silently ignored: `m_thetadot` belongs to
+/// quasi-steady strip theory, `theodorsen_function` to Theodorsen's.
+fn check_model_settings(c: &mut Checks, f: &str, a: &AeroSpec) {
+    match a.model {
+        AeroModel::QuasiSteady => {
+            if let Some(m) = a.m_thetadot {
+                c.require(
+                    m.is_finite() && m.abs() <= 1e3,
+                    format!("{f}.m_thetadot"),
+                    format!("expected a finite derivative between −1000 and 1000, found {}", num(m)),
+                );
+            }
+            c.require(
+                a.theodorsen_function.is_none(),
+                format!("{f}.theodorsen_function"),
+                "applies to `model: theodorsen` only; this variant is quasi_steady (remove it, or change the model)",
+            );
+        }
+        AeroModel::Theodorsen => {
+            c.require(
+                a.m_thetadot.is_none(),
+                format!("{f}.m_thetadot"),
+                "applies to `model: quasi_steady` only (Theodorsen's theory gives the pitch damping itself); remove it, or change the model",
+            );
+        }
+    }
+}
+
+/// A lift-curve slope per radian, positive and at most [`limits::LIFT_SLOPE`].
+fn slope(c: &mut Checks, field: &str, v: f64) -> bool {
+    c.bounded(field, v, limits::LIFT_SLOPE, "per radian", "thin-airfoil theory gives 2π")
+}
+
+/// A slope table: at least two rows, spans positive, finite and increasing, slopes positive.
 fn check_table(c: &mut Checks, f: &str, points: &[[f64; 2]]) {
     if !c.require(
         points.len() >= 2,
@@ -132,12 +166,27 @@ fn check_table(c: &mut Checks, f: &str, points: &[[f64; 2]]) {
     }
     for (j, p) in points.iter().enumerate() {
         let pf = format!("{f}[{j}]");
-        c.positive(&pf, p[1]);
-        if j > 0 {
+        if !c.require(
+            p[0].is_finite() && p[0] > 0.0 && p[0] <= limits::LENGTH,
+            &pf,
+            format!(
+                "expected a span (the row's first number) between 0 and {} m, found {}",
+                limits::LENGTH,
+                num(p[0])
+            ),
+        ) {
+            continue;
+        }
+        slope(c, &pf, p[1]);
+        if j > 0 && points[j - 1][0].is_finite() {
             c.require(
                 p[0] > points[j - 1][0],
                 &pf,
-                "expected spans in increasing order",
+                format!(
+                    "expected spans in increasing order ({} follows {})",
+                    num(p[0]),
+                    num(points[j - 1][0])
+                ),
             );
         }
     }

@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::check::Checks;
+use super::check::{Checks, limits};
+use crate::cfd::foam::MeshParams;
+use crate::cfd::foam::case::stretch_problem;
+use crate::cfd::geometry::{GeometryError, Naca4};
 
 /// The CFD study: the OpenFOAM wing, the morph, the flow, the mesh, the solver settings,
 /// and how the force histories become lift-curve slopes.
@@ -199,9 +202,27 @@ impl CfdSpec {
     pub(super) fn check(&self, c: &mut Checks) {
         self.wing.check(c);
         self.check_morph(c);
-        c.positive("cfd.flow.speed", self.flow.speed);
-        c.positive("cfd.flow.density", self.flow.density);
-        c.positive("cfd.flow.viscosity", self.flow.viscosity);
+        c.bounded(
+            "cfd.flow.speed",
+            self.flow.speed,
+            limits::SPEED,
+            "m/s",
+            "beyond orbital speed",
+        );
+        c.bounded(
+            "cfd.flow.density",
+            self.flow.density,
+            limits::DENSITY,
+            "kg/m³",
+            "water's density",
+        );
+        c.bounded(
+            "cfd.flow.viscosity",
+            self.flow.viscosity,
+            limits::VISCOSITY,
+            "m²/s",
+            "air is 1.5e-5",
+        );
         self.mesh.check(c);
         self.check_solver(c);
         if let Some(p) = &self.parallel {
@@ -244,12 +265,23 @@ impl CfdSpec {
 
     fn check_morph(&self, c: &mut Checks) {
         let m = &self.morph;
-        if c.positive("cfd.morph.final_semi_span", m.final_semi_span) {
-            c.require(
-                m.final_semi_span > self.wing.semi_span || !self.wing.semi_span.is_finite(),
+        let s0 = self.wing.semi_span;
+        if c.bounded(
+            "cfd.morph.final_semi_span",
+            m.final_semi_span,
+            limits::LENGTH,
+            "m",
+            "beyond any wing",
+        ) && s0.is_finite()
+            && s0 > 0.0
+            && c.require(
+                m.final_semi_span > s0,
                 "cfd.morph.final_semi_span",
                 "expected a final semi-span larger than `cfd.wing.semi_span`",
-            );
+            )
+            && let Some(why) = stretch_problem(s0, m.final_semi_span, self.mesh_params().max_stretch)
+        {
+            c.fail("cfd.morph.final_semi_span", why);
         }
         c.positive("cfd.morph.duration", m.duration);
         c.positive("cfd.morph.settle", m.settle);
@@ -292,15 +324,42 @@ impl CfdSpec {
     }
 }
 
+/// What is wrong with a NACA designation, by the geometry's own parse.
+fn naca_message(e: &GeometryError, naca: &str) -> String {
+    match e {
+        GeometryError::NacaZeroThickness(_) => format!(
+            "{naca:?} has zero thickness (the last two digits are the thickness in % of the chord; e.g. \"0012\" is 12 %)"
+        ),
+        GeometryError::NacaCamber(_) => format!(
+            "{naca:?} has a camber without its position, or a position without camber (the first two digits must both be zero or both non-zero, e.g. \"0012\" or \"2412\")"
+        ),
+        _ => format!("expected a NACA 4-digit designation of 4 digits such as \"0012\", found {naca:?}"),
+    }
+}
+
+impl CfdSpec {
+    /// The mesh preset's parameters (the stretch limit and domain of the mesh stage).
+    pub fn mesh_params(&self) -> MeshParams {
+        match self.mesh.preset {
+            MeshPreset::Workstation => MeshParams::c1(),
+            MeshPreset::Smoke => MeshParams::smoke(),
+        }
+    }
+}
+
 impl CfdWingSpec {
     fn check(&self, c: &mut Checks) {
-        c.require(
-            self.naca.len() == 4 && self.naca.chars().all(|ch| ch.is_ascii_digit()),
-            "cfd.wing.naca",
-            format!("expected 4 digits such as \"0012\", found {:?}", self.naca),
+        if let Err(e) = Naca4::parse(&self.naca) {
+            c.fail("cfd.wing.naca", naca_message(&e, &self.naca));
+        }
+        c.bounded("cfd.wing.chord", self.chord, limits::LENGTH, "m", "beyond any wing");
+        c.bounded(
+            "cfd.wing.semi_span",
+            self.semi_span,
+            limits::LENGTH,
+            "m",
+            "beyond any wing",
         );
-        c.positive("cfd.wing.chord", self.chord);
-        c.positive("cfd.wing.semi_span", self.semi_span);
         c.require(
             self.alpha_deg.is_finite() && self.alpha_deg.abs() < 20.0,
             "cfd.wing.alpha_deg",
@@ -338,7 +397,7 @@ impl CfdWingSpec {
 impl MeshSpec {
     fn check(&self, c: &mut Checks) {
         if let Some(size) = self.cell_size {
-            c.positive("cfd.mesh.cell_size", size);
+            c.bounded("cfd.mesh.cell_size", size, limits::LENGTH, "m", "beyond any domain");
         }
         for (f, v) in [
             ("cfd.mesh.surface_level", self.surface_level),

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::Checks;
+use super::check::{Checks, limits, num};
 use super::range::RangeSpec;
 
 /// Flight condition.
@@ -39,9 +39,22 @@ pub struct FlutterSettingsSpec {
     pub threads: Option<usize>,
 }
 
+/// The smallest k tolerance: relative changes below ~1e-14 are round-off of f64.
+const MIN_K_TOLERANCE: f64 = 1e-14;
+/// Most k iterations per mode and speed.
+const MAX_ITERATIONS: usize = 10_000;
+/// Most solver threads.
+const MAX_THREADS: usize = 4096;
+
 impl FlightSpec {
     pub(super) fn check(&self, c: &mut Checks) {
-        c.positive("flight.density", self.density);
+        c.bounded(
+            "flight.density",
+            self.density,
+            limits::DENSITY,
+            "kg/m³",
+            "water's density; beyond it forces and plots overflow",
+        );
         let mark = c.mark();
         self.speeds.check(c, "flight.speeds");
         if c.clean_since(mark) {
@@ -49,6 +62,15 @@ impl FlightSpec {
                 self.speeds.from > 0.0,
                 "flight.speeds.from",
                 "expected a positive first speed (the p-k method needs V > 0)",
+            );
+            c.require(
+                self.speeds.to <= limits::SPEED,
+                "flight.speeds.to",
+                format!(
+                    "expected speeds of at most {} m/s (beyond orbital speed; results and plots would not stay finite), found {}",
+                    num(limits::SPEED),
+                    num(self.speeds.to)
+                ),
             );
         }
     }
@@ -82,17 +104,25 @@ impl MorphSpec {
 impl FlutterSettingsSpec {
     pub(super) fn check(&self, c: &mut Checks) {
         if let Some(t) = self.k_tolerance {
-            c.positive("flutter.k_tolerance", t);
+            c.require(
+                t.is_finite() && (MIN_K_TOLERANCE..1.0).contains(&t),
+                "flutter.k_tolerance",
+                format!(
+                    "expected a relative tolerance between {MIN_K_TOLERANCE:e} (near the round-off of f64; a smaller one never converges) and 1, found {}",
+                    num(t)
+                ),
+            );
         }
         c.require(
-            self.max_iterations != Some(0),
+            self.max_iterations
+                .is_none_or(|n| (1..=MAX_ITERATIONS).contains(&n)),
             "flutter.max_iterations",
-            "expected at least 1",
+            format!("expected between 1 and {MAX_ITERATIONS} iterations (the default 50 converges)"),
         );
         c.require(
-            self.threads != Some(0),
+            self.threads.is_none_or(|n| (1..=MAX_THREADS).contains(&n)),
             "flutter.threads",
-            "expected at least 1",
+            format!("expected between 1 and {MAX_THREADS} threads"),
         );
     }
 }

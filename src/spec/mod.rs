@@ -114,12 +114,34 @@ impl Spec {
             .unwrap_or_else(|| vec![0.0])
     }
 
+    /// The largest span extension p any stage builds the structure at, with the field that
+    /// sets it: `morph.extension.to`, or S1/S0 − 1 of the CFD morph.
+    fn largest_extension(&self) -> Option<(f64, &'static str)> {
+        let analytical = self
+            .morph
+            .as_ref()
+            .map(|m| (m.extension.to, "morph.extension.to"));
+        let cfd = self.cfd.as_ref().map(|c| {
+            (
+                c.morph.final_semi_span / c.wing.semi_span - 1.0,
+                "cfd.morph.final_semi_span",
+            )
+        });
+        [analytical, cfd]
+            .into_iter()
+            .flatten()
+            .filter(|(p, _)| p.is_finite() && (0.0..1.0).contains(p))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
     fn check(&self, c: &mut Checks) {
-        c.require(
+        if c.require(
             is_pipeline_name(&self.name),
             "name",
             "expected a non-empty name of letters, digits, `_`, `-` or `.` (it names the work directory)",
-        );
+        ) {
+            c.name_length("name", &self.name);
+        }
         self.wing.check(c);
         self.modes.check(c, &self.wing);
         if let Some(d) = &self.damping {
@@ -132,6 +154,9 @@ impl Spec {
             m.check(c, telescopic);
         }
         self.flutter.check(c);
+        if let WingSpec::Telescopic(w) = &self.wing {
+            w.check_section_masses(c, self.largest_extension());
+        }
         if let Some(cfd) = &self.cfd {
             c.require(
                 telescopic,

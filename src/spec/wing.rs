@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::Checks;
+use super::check::{Checks, limits, num};
+use crate::physics::structure::section_ii_mass;
 
 /// Wing structure, one of several parametrisations.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
@@ -139,6 +140,26 @@ impl WingSpec {
     }
 }
 
+/// A length of the wing, m, positive and at most [`limits::LENGTH`].
+fn length(c: &mut Checks, field: &str, v: f64) -> bool {
+    c.bounded(field, v, limits::LENGTH, "m", "beyond any wing")
+}
+
+/// A bending or torsional stiffness, N·m².
+fn stiffness(c: &mut Checks, field: &str, v: f64) -> bool {
+    c.bounded(field, v, limits::STIFFNESS, "N·m²", "beyond any wing")
+}
+
+/// An elastic modulus, Pa.
+fn modulus(c: &mut Checks, field: &str, v: f64) -> bool {
+    c.bounded(field, v, limits::MODULUS, "Pa", "stiffer than diamond")
+}
+
+/// A mass per unit span, kg/m.
+fn mass_per_length(c: &mut Checks, field: &str, v: f64) -> bool {
+    c.bounded(field, v, limits::MASS_PER_LENGTH, "kg/m", "beyond any wing")
+}
+
 /// A fraction of the chord, strictly inside it.
 fn chord_fraction(c: &mut Checks, field: &str, v: f64) -> bool {
     c.inside(field, v, 0.0, 1.0, "a fraction of the chord")
@@ -147,14 +168,20 @@ fn chord_fraction(c: &mut Checks, field: &str, v: f64) -> bool {
 impl UniformWingSpec {
     fn check(&self, c: &mut Checks) {
         let f = "wing.uniform";
-        c.positive(&format!("{f}.semi_span"), self.semi_span);
-        c.positive(&format!("{f}.chord"), self.chord);
+        length(c, &format!("{f}.semi_span"), self.semi_span);
+        length(c, &format!("{f}.chord"), self.chord);
         chord_fraction(c, &format!("{f}.elastic_axis"), self.elastic_axis);
-        c.positive(&format!("{f}.ei"), self.ei);
-        c.positive(&format!("{f}.gj"), self.gj);
+        stiffness(c, &format!("{f}.ei"), self.ei);
+        stiffness(c, &format!("{f}.gj"), self.gj);
         match (self.mass_per_area, self.mass_per_length) {
             (Some(m), None) => {
-                c.positive(&format!("{f}.mass_per_area"), m);
+                c.bounded(
+                    &format!("{f}.mass_per_area"),
+                    m,
+                    limits::MASS_PER_AREA,
+                    "kg/m²",
+                    "beyond any wing",
+                );
                 c.require(
                     self.centre_of_mass.is_none() && self.pitch_inertia.is_none(),
                     format!("{f}.mass_per_area"),
@@ -173,7 +200,7 @@ impl UniformWingSpec {
     // Mass per length with its centre of mass and pitch inertia about the elastic axis.
     fn check_mass_per_length(&self, c: &mut Checks, m: f64) {
         let f = "wing.uniform";
-        let m_ok = c.positive(&format!("{f}.mass_per_length"), m);
+        let m_ok = mass_per_length(c, &format!("{f}.mass_per_length"), m);
         let Some(cg) = self.centre_of_mass else {
             return c.fail(
                 f,
@@ -187,7 +214,14 @@ impl UniformWingSpec {
                 "missing field `pitch_inertia` (needed with `mass_per_length`)",
             );
         };
-        if c.positive(&format!("{f}.pitch_inertia"), i) && m_ok && cg_ok {
+        let i_ok = c.bounded(
+            &format!("{f}.pitch_inertia"),
+            i,
+            limits::PITCH_INERTIA,
+            "kg·m",
+            "beyond any wing",
+        );
+        if i_ok && m_ok && cg_ok {
             // I_EA = I_cg + m d² ≥ m d²: the inertia cannot be below the offset term.
             let d = (cg - self.elastic_axis) * self.chord;
             c.require(
@@ -205,19 +239,48 @@ impl UniformWingSpec {
 impl TelescopicWingSpec {
     fn check(&self, c: &mut Checks) {
         let f = "wing.telescopic";
-        c.positive(&format!("{f}.semi_span"), self.semi_span);
-        let chord_ok = c.positive(&format!("{f}.chord"), self.chord);
+        length(c, &format!("{f}.semi_span"), self.semi_span);
+        let chord_ok = length(c, &format!("{f}.chord"), self.chord);
         let ea_ok = chord_fraction(c, &format!("{f}.elastic_axis"), self.elastic_axis);
-        c.positive(&format!("{f}.mass_per_length"), self.mass_per_length);
+        mass_per_length(c, &format!("{f}.mass_per_length"), self.mass_per_length);
         if chord_ok && ea_ok {
             self.check_chordwise_mass(c);
         }
         if let Some(m) = &self.mass_fractions {
-            c.positive(&format!("{f}.mass_fractions.outer"), m.outer);
-            c.positive(&format!("{f}.mass_fractions.inner"), m.inner);
+            for (name, v) in [("outer", m.outer), ("inner", m.inner)] {
+                c.bounded(
+                    &format!("{f}.mass_fractions.{name}"),
+                    v,
+                    1e3,
+                    "× M_B",
+                    "a section a thousand times the baseline mass is not a telescopic spar",
+                );
+            }
         }
         self.box_beam.check(c, chord_ok.then_some(self.chord));
         self.check_stiffness(c);
+    }
+
+    /// Section II keeps a positive mass at the largest extension `largest` (p and the field
+    /// that sets it), by the structure's own rule (eq. 10).
+    pub(super) fn check_section_masses(&self, c: &mut Checks, largest: Option<(f64, &str)>) {
+        let (Some(m), Some((p, from))) = (&self.mass_fractions, largest) else {
+            return;
+        };
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if !(ok(m.outer) && ok(m.inner)) {
+            return;
+        }
+        c.require(
+            section_ii_mass(1.0, m.outer, m.inner, p) > 0.0,
+            "wing.telescopic.mass_fractions",
+            format!(
+                "outer + inner = {} leaves section II without mass at p = {} (from `{from}`): m_II = M_B(1 − (f_I + f_III)p)/(1 − p) needs f_I + f_III < 1/p = {}",
+                num(m.outer + m.inner),
+                num(p),
+                num(1.0 / p)
+            ),
+        );
     }
 
     // Centre of mass and radius of gyration come together; r ≥ |x_cg − x_f|.
@@ -226,7 +289,7 @@ impl TelescopicWingSpec {
         match (self.centre_of_mass, self.radius_of_gyration) {
             (Some(cg), Some(r)) => {
                 let cg_ok = chord_fraction(c, &format!("{f}.centre_of_mass"), cg);
-                if c.positive(&format!("{f}.radius_of_gyration"), r) && cg_ok {
+                if length(c, &format!("{f}.radius_of_gyration"), r) && cg_ok {
                     let d = (cg - self.elastic_axis) * self.chord;
                     c.require(
                         r >= d.abs(),
@@ -255,16 +318,16 @@ impl TelescopicWingSpec {
         let f = "wing.telescopic";
         let b = &self.box_beam;
         match (self.ei, b.youngs_modulus) {
-            (Some(ei), _) => drop(c.positive(&format!("{f}.ei"), ei)),
-            (None, Some(e)) => drop(c.positive(&format!("{f}.box.youngs_modulus"), e)),
+            (Some(ei), _) => drop(stiffness(c, &format!("{f}.ei"), ei)),
+            (None, Some(e)) => drop(modulus(c, &format!("{f}.box.youngs_modulus"), e)),
             (None, None) => c.fail(
                 f,
                 "missing field `ei` (or `box.youngs_modulus` to derive it)",
             ),
         }
         match (self.gj, b.shear_modulus) {
-            (Some(gj), _) => drop(c.positive(&format!("{f}.gj"), gj)),
-            (None, Some(g)) => drop(c.positive(&format!("{f}.box.shear_modulus"), g)),
+            (Some(gj), _) => drop(stiffness(c, &format!("{f}.gj"), gj)),
+            (None, Some(g)) => drop(modulus(c, &format!("{f}.box.shear_modulus"), g)),
             (None, None) => c.fail(
                 f,
                 "missing field `gj` (or `box.shear_modulus` to derive it)",
@@ -277,9 +340,9 @@ impl BoxBeamSpec {
     // Two nested boxes of wall t must fit: d > 4t, b > 4t, and the box inside the chord.
     fn check(&self, c: &mut Checks, chord: Option<f64>) {
         let f = "wing.telescopic.box";
-        let b_ok = c.positive(&format!("{f}.breadth"), self.breadth);
-        let d_ok = c.positive(&format!("{f}.depth"), self.depth);
-        let t_ok = c.positive(&format!("{f}.thickness"), self.thickness);
+        let b_ok = length(c, &format!("{f}.breadth"), self.breadth);
+        let d_ok = length(c, &format!("{f}.depth"), self.depth);
+        let t_ok = length(c, &format!("{f}.thickness"), self.thickness);
         if !(b_ok && d_ok && t_ok) {
             return;
         }
@@ -325,7 +388,13 @@ impl TypicalSectionSpec {
                 "expected a centre of mass inside the chord (−1 < a + x_θ < 1)",
             );
         }
-        c.positive(&format!("{f}.mu"), self.mu);
+        c.bounded(
+            &format!("{f}.mu"),
+            self.mu,
+            1e6,
+            "",
+            "a mass ratio beyond a million leaves no aerodynamic coupling",
+        );
         if c.positive(&format!("{f}.r2"), self.r2) {
             c.require(
                 self.r2 > self.x_theta * self.x_theta,
@@ -333,12 +402,24 @@ impl TypicalSectionSpec {
                 "expected r² > x_θ² (positive inertia about the centre of mass)",
             );
         }
-        c.positive(&format!("{f}.sigma"), self.sigma);
+        c.bounded(
+            &format!("{f}.sigma"),
+            self.sigma,
+            1e3,
+            "",
+            "a frequency ratio beyond a thousand",
+        );
         if let Some(b) = self.semi_chord {
-            c.positive(&format!("{f}.semi_chord"), b);
+            length(c, &format!("{f}.semi_chord"), b);
         }
         if let Some(w) = self.omega_theta {
-            c.positive(&format!("{f}.omega_theta"), w);
+            c.bounded(
+                &format!("{f}.omega_theta"),
+                w,
+                1e6,
+                "rad/s",
+                "beyond any structural frequency",
+            );
         }
     }
 }

@@ -45,6 +45,8 @@ pub use modal::ModalModel;
 pub use mode_shapes::{ModeFamily, ModeSet, clamped_free_root};
 pub use normal_modes::normal_modes;
 pub use quadrature::gauss_legendre;
-pub use telescopic::{ChordwiseMass, TelescopicStiffness, TelescopicWing, telescopic};
+pub use telescopic::{
+    ChordwiseMass, TelescopicStiffness, TelescopicWing, section_ii_mass, telescopic,
+};
 pub use typical_section::TypicalSection;
 pub use uniform::{UniformWing, uniform};

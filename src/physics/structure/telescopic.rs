@@ -114,7 +114,7 @@ impl TelescopicWing {
         let mb = positive("mass_baseline", self.mass_baseline)?;
         let fo = positive("mass_fraction_outer", self.mass_fraction_outer)?;
         let fi = positive("mass_fraction_inner", self.mass_fraction_inner)?;
-        let m2 = mb * (1.0 - (fo + fi) * p) / (1.0 - p);
+        let m2 = section_ii_mass(mb, fo, fi, p);
         if m2 <= 0.0 {
             return Err(StructureError::OutOfRange {
                 name: "extension p (section II mass would be non-positive)",
@@ -140,6 +140,12 @@ impl TelescopicWing {
         };
         Ok((positive("EI", ei)?, positive("GJ", gj)?))
     }
+}
+
+/// Section II mass per length at extension p (eq. 10): m_II = M_B (1 − (f_I + f_III) p)/(1 − p);
+/// section II has mass only while it is positive.
+pub fn section_ii_mass(mass_baseline: f64, f_outer: f64, f_inner: f64, p: f64) -> f64 {
+    mass_baseline * (1.0 - (f_outer + f_inner) * p) / (1.0 - p)
 }
 
 // The span extension p must lie in [0, 1).

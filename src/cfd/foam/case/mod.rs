@@ -43,7 +43,7 @@ pub use complete::field_complete;
 pub use domain::{Domain, domain};
 pub use error::CaseError;
 pub use layout::{Layout, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS, processor_dirs};
-pub use params::{CaseParams, MeshParams};
+pub use params::{CaseParams, MeshParams, stretch_problem};
 pub use resume::{latest_complete_time, remove_times_after, rewind_to_latest_complete};
 pub use steps::FileStep;
 

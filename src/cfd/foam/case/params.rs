@@ -201,17 +201,13 @@ impl CaseParams {
                 ),
             });
         }
-        let stretch = p.span_end / p.geometry.span;
-        if stretch > p.mesh.max_stretch {
-            return Err(CaseError::Invalid {
+        match stretch_problem(p.geometry.span, p.span_end, p.mesh.max_stretch) {
+            Some(message) => Err(CaseError::Invalid {
                 field: "cfd.morph.final_semi_span",
-                message: format!(
-                    "stretch S1/S0 = {stretch:.3} beyond mesh.max_stretch {} (the mesh motion is verified up to +50 %; beyond it cells invert: refine the mesh or lengthen the domain)",
-                    p.mesh.max_stretch
-                ),
-            });
+                message,
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// The time step ends the morph and the settle exactly, and the write interval falls on
@@ -243,6 +239,17 @@ impl CaseParams {
         }
         Ok(())
     }
+}
+
+/// Why the morph from `span0` to `span1` stretches the mesh beyond `max_stretch` (S1/S0), or
+/// `None` when it does not; the one rule of the mesh stage and of spec validation.
+pub fn stretch_problem(span0: f64, span1: f64, max_stretch: f64) -> Option<String> {
+    let stretch = span1 / span0;
+    (stretch > max_stretch).then(|| {
+        format!(
+            "stretch S1/S0 = {stretch:.3} beyond mesh.max_stretch {max_stretch} (the mesh motion is verified up to +50 %; beyond it cells invert: refine the mesh or lengthen the domain)"
+        )
+    })
 }
 
 /// `a/b` is a whole number (within 1e-9 relative).
