@@ -12,10 +12,10 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use pipeline::engine::EngineError;
-use pipeline::pipeline::setup::Setup;
+use pipeline::pipeline::setup::{Setup, estimate, work_dir};
 use pipeline::pipeline::{Options, Pipeline, PlanError, recorded_backend};
 use pipeline::results::{FlutterTimeRow, SummaryRow};
-use pipeline::spec::{AeroBackend, Spec};
+use pipeline::spec::{AeroBackend, Spec, SpecError};
 
 /// Flutter of a span-morphing wing, from strip theory or from OpenFOAM simulations of the morph.
 #[derive(Debug, Parser)]
@@ -44,6 +44,8 @@ enum Command {
         /// Print the run's summary as JSON on stdout (stage lines stay on stderr).
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        large: LargeArg,
     },
     /// Check a pipeline spec without running anything.
     Validate {
@@ -53,6 +55,8 @@ enum Command {
         work: WorkDirArg,
         #[command(flatten)]
         aero: AeroArg,
+        #[command(flatten)]
+        large: LargeArg,
     },
     /// Show each stage of a run: done, stale (and why), pending or failed.
     Status {
@@ -77,6 +81,14 @@ struct WorkDirArg {
     /// Work directory of the run [default: runs/<pipeline name>].
     #[arg(long, value_name = "DIR")]
     work_dir: Option<PathBuf>,
+}
+
+#[derive(Debug, clap::Args)]
+struct LargeArg {
+    /// Run (or accept) a pipeline whose estimated work (p-k point evaluations, CFD cells,
+    /// time steps, cell-steps) is past the limits that catch a mistyped range or time step.
+    #[arg(long)]
+    allow_large: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -164,9 +176,27 @@ fn backend(aero: &AeroArg, work: Option<&Path>) -> Option<AeroBackend> {
         .or_else(|| work.and_then(recorded_backend))
 }
 
-/// Resolve and check everything the spec and the files it names decide.
-fn setup(spec: &Spec, file: &Path, backend: Option<AeroBackend>) -> Result<Setup> {
+/// Resolve and check everything the spec, the files it names and the work directory decide:
+/// the work estimate (unless `allow_large`), the work directory's path for OpenFOAM, the
+/// canned backend's recording.
+fn setup(
+    spec: &Spec,
+    file: &Path,
+    backend: Option<AeroBackend>,
+    dir: &Path,
+    allow_large: bool,
+) -> Result<Setup> {
     let setup = Setup::resolve(spec, file, backend)?;
+    if !allow_large && let Some(work) = estimate::too_large(&setup) {
+        return Err(SpecError::at_fields(file, &work.fields_by_size(), work.to_string()).into());
+    }
+    if setup
+        .cfd
+        .as_ref()
+        .is_some_and(|c| c.backend == AeroBackend::Openfoam)
+    {
+        work_dir::check_foam_path(dir)?;
+    }
     setup
         .check_inputs()
         .with_context(|| format!("{}: the canned backend's recording", file.display()))?;
@@ -175,10 +205,21 @@ fn setup(spec: &Spec, file: &Path, backend: Option<AeroBackend>) -> Result<Setup
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Validate { file, work, aero } => {
+        Command::Validate {
+            file,
+            work,
+            aero,
+            large,
+        } => {
             let spec = load(&file, &aero)?;
             let dir = work_dir(&spec, &work);
-            let setup = setup(&spec, &file, backend(&aero, Some(&dir)))?;
+            let setup = setup(
+                &spec,
+                &file,
+                backend(&aero, Some(&dir)),
+                &dir,
+                large.allow_large,
+            )?;
             println!(
                 "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
                 file.display(),
@@ -200,7 +241,8 @@ fn dispatch(cli: Cli) -> Result<()> {
             force,
             quiet,
             json,
-        } => run(&file, &work, &aero, force, quiet, json),
+            large,
+        } => run(&file, &work, &aero, force, quiet, json, large.allow_large),
         Command::Status { file, work, aero } => {
             let spec = load(&file, &aero)?;
             let dir = work_dir(&spec, &work);
@@ -232,10 +274,11 @@ fn run(
     force: Vec<String>,
     quiet: bool,
     json: bool,
+    allow_large: bool,
 ) -> Result<()> {
     let spec = load(file, aero)?;
     let dir = work_dir(&spec, work);
-    let setup = setup(&spec, file, backend(aero, None))?;
+    let setup = setup(&spec, file, backend(aero, None), &dir, allow_large)?;
     let cfd = setup.cfd.is_some();
     let t0 = std::time::Instant::now();
     let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())

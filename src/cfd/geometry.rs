@@ -79,7 +79,9 @@ pub enum GeometryError {
         "geometry.naca: {0:?} is not a NACA 4-digit designation (expected 4 digits, e.g. \"0012\")"
     )]
     Naca(String),
-    #[error("geometry.naca: {0:?} has zero thickness (its last two digits are the thickness in % of the chord)")]
+    #[error(
+        "geometry.naca: {0:?} has zero thickness (its last two digits are the thickness in % of the chord)"
+    )]
     NacaZeroThickness(String),
     #[error(
         "geometry.naca: {0:?} gives camber without its position or a position without camber (the first two digits are both zero or both non-zero)"

@@ -131,7 +131,10 @@ fn check_model_settings(c: &mut Checks, f: &str, a: &AeroSpec) {
                 c.require(
                     m.is_finite() && m.abs() <= 1e3,
                     format!("{f}.m_thetadot"),
-                    format!("expected a finite derivative between −1000 and 1000, found {}", num(m)),
+                    format!(
+                        "expected a finite derivative between −1000 and 1000, found {}",
+                        num(m)
+                    ),
                 );
             }
             c.require(
@@ -152,7 +155,13 @@ fn check_model_settings(c: &mut Checks, f: &str, a: &AeroSpec) {
 
 /// A lift-curve slope per radian, positive and at most [`limits::LIFT_SLOPE`].
 fn slope(c: &mut Checks, field: &str, v: f64) -> bool {
-    c.bounded(field, v, limits::LIFT_SLOPE, "per radian", "thin-airfoil theory gives 2π")
+    c.bounded(
+        field,
+        v,
+        limits::LIFT_SLOPE,
+        "per radian",
+        "thin-airfoil theory gives 2π",
+    )
 }
 
 /// A slope table: at least two rows, spans positive, finite and increasing, slopes positive.

@@ -279,7 +279,8 @@ impl CfdSpec {
                 "cfd.morph.final_semi_span",
                 "expected a final semi-span larger than `cfd.wing.semi_span`",
             )
-            && let Some(why) = stretch_problem(s0, m.final_semi_span, self.mesh_params().max_stretch)
+            && let Some(why) =
+                stretch_problem(s0, m.final_semi_span, self.mesh_params().max_stretch)
         {
             c.fail("cfd.morph.final_semi_span", why);
         }
@@ -333,7 +334,9 @@ fn naca_message(e: &GeometryError, naca: &str) -> String {
         GeometryError::NacaCamber(_) => format!(
             "{naca:?} has a camber without its position, or a position without camber (the first two digits must both be zero or both non-zero, e.g. \"0012\" or \"2412\")"
         ),
-        _ => format!("expected a NACA 4-digit designation of 4 digits such as \"0012\", found {naca:?}"),
+        _ => format!(
+            "expected a NACA 4-digit designation of 4 digits such as \"0012\", found {naca:?}"
+        ),
     }
 }
 
@@ -352,7 +355,13 @@ impl CfdWingSpec {
         if let Err(e) = Naca4::parse(&self.naca) {
             c.fail("cfd.wing.naca", naca_message(&e, &self.naca));
         }
-        c.bounded("cfd.wing.chord", self.chord, limits::LENGTH, "m", "beyond any wing");
+        c.bounded(
+            "cfd.wing.chord",
+            self.chord,
+            limits::LENGTH,
+            "m",
+            "beyond any wing",
+        );
         c.bounded(
             "cfd.wing.semi_span",
             self.semi_span,
@@ -397,7 +406,13 @@ impl CfdWingSpec {
 impl MeshSpec {
     fn check(&self, c: &mut Checks) {
         if let Some(size) = self.cell_size {
-            c.bounded("cfd.mesh.cell_size", size, limits::LENGTH, "m", "beyond any domain");
+            c.bounded(
+                "cfd.mesh.cell_size",
+                size,
+                limits::LENGTH,
+                "m",
+                "beyond any domain",
+            );
         }
         for (f, v) in [
             ("cfd.mesh.surface_level", self.surface_level),

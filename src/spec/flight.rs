@@ -117,7 +117,9 @@ impl FlutterSettingsSpec {
             self.max_iterations
                 .is_none_or(|n| (1..=MAX_ITERATIONS).contains(&n)),
             "flutter.max_iterations",
-            format!("expected between 1 and {MAX_ITERATIONS} iterations (the default 50 converges)"),
+            format!(
+                "expected between 1 and {MAX_ITERATIONS} iterations (the default 50 converges)"
+            ),
         );
         c.require(
             self.threads.is_none_or(|n| (1..=MAX_THREADS).contains(&n)),

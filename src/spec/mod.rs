@@ -173,6 +173,30 @@ impl Spec {
     }
 }
 
+impl SpecError {
+    /// A problem found after validation (by a check on the resolved spec, such as the work
+    /// estimate), located at the first of `fields` that the spec file gives explicitly (the
+    /// file is read again; without a located field the error names the first field only).
+    pub fn at_fields(file: &Path, fields: &[&str], message: impl Into<String>) -> SpecError {
+        let text = source::read(file).unwrap_or_default();
+        let found = fields.iter().find_map(|f| match locate::locate(&text, f) {
+            (Some(line), column) => Some((f, line, column)),
+            _ => None,
+        });
+        let (field, line, column) = match found {
+            Some((f, line, column)) => (Some(f.to_string()), Some(line), column),
+            None => (fields.first().map(|f| f.to_string()), None, None),
+        };
+        SpecError {
+            file: file.to_path_buf(),
+            line,
+            column,
+            field,
+            message: message.into(),
+        }
+    }
+}
+
 /// A pipeline name: letters, digits, `_`, `-`, `.`, not starting with `.`.
 fn is_pipeline_name(name: &str) -> bool {
     !name.trim().is_empty()

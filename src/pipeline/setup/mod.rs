@@ -3,8 +3,10 @@
 //! sections made here; stage bodies read the setup, never the raw spec.
 
 pub mod cfd;
+pub mod estimate;
 pub mod physics;
 pub mod recording;
+pub mod work_dir;
 
 use std::path::{Path, PathBuf};
 
