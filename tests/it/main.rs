@@ -17,4 +17,5 @@ mod plot_html;
 mod plot_render;
 mod runner_openfoam;
 mod runner_supervise;
+mod spec_corpus;
 mod stages_engine;

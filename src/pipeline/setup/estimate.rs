@@ -61,7 +61,8 @@ impl Work {
 
     /// Whether the product is past the limit (a non-finite product is).
     pub fn too_large(&self) -> bool {
-        !(self.total() <= self.limit)
+        let total = self.total();
+        !total.is_finite() || total > self.limit
     }
 
     /// The fields of the factors, largest factor first (the likeliest to be wrong).

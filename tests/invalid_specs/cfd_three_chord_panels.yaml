@@ -1,0 +1,33 @@
+# field: cfd.wing.chord_panels
+# Invalid: too few chord panels (from pipelines/span_extension_smoke.yaml, one edit).
+# CI smoke version of span_extension.yaml: a mesh of about 13k cells, 30 SIMPLE
+# iterations, 20 morph steps (the same tip speed, 0.625 m/s, over 0.02 s) and 20 settle steps.
+# The whole OpenFOAM chain runs in well under a minute on 2 cores.
+name: span_extension_smoke
+description: Smoke run of the span-extension chain (coarse mesh, a few dozen steps per stage)
+wing:
+  telescopic:
+    semi_span: 1.5
+    chord: 0.6
+    elastic_axis: 0.25
+    mass_per_length: 17.65
+    mass_fractions: {outer: 0.5, inner: 0.5}
+    box: {breadth: 0.200, depth: 0.030, thickness: 0.0038, youngs_modulus: 200.0e9, shear_modulus: 5.0e9}
+    ei: 80000.0
+    gj: 6570.8
+modes: {bending: 1, torsion: 1, shapes: polynomial}
+aero:
+  - name: quasi_steady
+    model: quasi_steady
+    m_thetadot: -1.2
+flight:
+  density: 1.225
+  speeds: {from: 5.0, to: 800.0, count: 400}
+cfd:
+  backend: openfoam
+  wing: {naca: "0012", chord: 0.6, semi_span: 1.5, alpha_deg: 4.0, chord_panels: 3, span_panels: 10}
+  morph: {final_semi_span: 1.5125, duration: 0.02, settle: 0.02}
+  flow: {speed: 20.0, density: 1.225, viscosity: 1.5e-5}
+  mesh: {preset: smoke, surface_level: 4}   # level 4 resolves the 72 mm thick section
+  solver: {init_iterations: 30, time_step: 0.001, write_interval: 0.01}
+  slopes: {window: 0.004, evaluate_every: 0.005}
