@@ -277,7 +277,7 @@ impl TelescopicWingSpec {
             format!(
                 "outer + inner = {} leaves section II without mass at p = {} (from `{from}`): m_II = M_B(1 − (f_I + f_III)p)/(1 − p) needs f_I + f_III < 1/p = {}",
                 num(m.outer + m.inner),
-                num(p),
+                format!("{p:.4}").trim_end_matches('0').trim_end_matches('.'),
                 num(1.0 / p)
             ),
         );

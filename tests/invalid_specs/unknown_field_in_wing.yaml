@@ -1,4 +1,4 @@
-# field: wing.uniform
+# field: wing.uniform.stiffness
 # Invalid: an unknown field in the uniform wing (from pipelines/goland.yaml, one edit).
 # Goland wing (Goland & Luke 1948): the classic flutter benchmark of a uniform cantilever.
 # Published: 137.2 m/s and 70.7 rad/s; strip theory with Theodorsen aerodynamics converges

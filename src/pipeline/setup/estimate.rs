@@ -95,7 +95,7 @@ fn short(v: f64) -> String {
     if v.is_finite() && v.abs() < 1e6 && v.fract() == 0.0 {
         format!("{v}")
     } else if v.is_finite() && v.abs() < 1e6 {
-        format!("{v:.3}")
+        format!("{v:.1}")
     } else {
         format!("{v:.3e}")
     }
