@@ -280,7 +280,7 @@ impl CfdSpec {
                 "expected a final semi-span larger than `cfd.wing.semi_span`",
             )
             && let Some(why) =
-                stretch_problem(s0, m.final_semi_span, self.mesh_params().max_stretch)
+                stretch_problem(s0, m.final_semi_span, self.mesh.preset.params().max_stretch)
         {
             c.fail("cfd.morph.final_semi_span", why);
         }
@@ -340,10 +340,10 @@ fn naca_message(e: &GeometryError, naca: &str) -> String {
     }
 }
 
-impl CfdSpec {
-    /// The mesh preset's parameters (the stretch limit and domain of the mesh stage).
-    pub fn mesh_params(&self) -> MeshParams {
-        match self.mesh.preset {
+impl MeshPreset {
+    /// The preset's mesh parameters (with the stretch limit and domain of the mesh stage).
+    pub fn params(self) -> MeshParams {
+        match self {
             MeshPreset::Workstation => MeshParams::c1(),
             MeshPreset::Smoke => MeshParams::smoke(),
         }

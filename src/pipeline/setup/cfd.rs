@@ -203,10 +203,7 @@ impl CfdInputs {
     /// The spec's `cfd` section with its defaults.
     pub fn resolve(cfd: &CfdSpec) -> CfdInputs {
         let w = &cfd.wing;
-        let preset = match cfd.mesh.preset {
-            MeshPreset::Workstation => MeshParams::c1(),
-            MeshPreset::Smoke => MeshParams::smoke(),
-        };
+        let preset = cfd.mesh.preset.params();
         let m = &cfd.mesh;
         CfdInputs {
             wing: WingInputs {
@@ -269,10 +266,7 @@ impl CfdInputs {
 
     /// The case writer's parameters.
     pub fn case_params(&self, execution: &Execution) -> CaseParams {
-        let preset = match self.mesh.preset {
-            MeshPreset::Workstation => MeshParams::c1(),
-            MeshPreset::Smoke => MeshParams::smoke(),
-        };
+        let preset = self.mesh.preset.params();
         let m = &self.mesh;
         CaseParams {
             geometry: self.geometry(),
