@@ -22,4 +22,5 @@ mod plot_vg;
 mod results_crossings;
 mod runner_openfoam;
 mod runner_supervise;
+mod spec_corpus;
 mod stages_engine;
