@@ -28,6 +28,11 @@ aero:
   - name: quasi_steady       # the paper's thin-airfoil model, with the slope replaced by CFD's
     model: quasi_steady
     m_thetadot: -1.2
+    # The CFD slope is measured at 20 m/s (Mach 0.06) and applied unchanged at the flutter
+    # speeds found (about 90-175 m/s, Mach 0.26-0.51): incompressible on purpose, so the
+    # result compares with the paper's; the run warns where a flutter speed exceeds Mach 0.3.
+    # `prandtl_glauert` would scale the slope by 1/sqrt(1 - M^2) at each speed.
+    compressibility: none
 flight:
   density: 1.225
   speeds: {from: 5.0, to: 800.0, count: 800}

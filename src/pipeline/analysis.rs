@@ -369,13 +369,24 @@ pub fn flutter_vs_time(
         modals.push(modal);
     }
     let mut inputs = Vec::with_capacity(2 * samples.len() * setup.variants.len());
+    let max_speed = setup.flight.speeds.iter().copied().fold(0.0, f64::max);
     for variant in &setup.variants {
+        // The variant's compressibility applies to the CFD slope as to any other.
+        let cs = variant.compressibility;
+        cs.check(max_speed)
+            .map_err(|source| AnalysisError::Compressibility {
+                variant: variant.name.clone(),
+                source,
+            })?;
         for (s, modal) in samples.iter().zip(&modals) {
             for slope in [s.slope_per_rad, model::THIN_AIRFOIL_SLOPE] {
-                let aero = crate::physics::aero::AeroSettings {
-                    model: variant.model,
-                    lift_slope: crate::physics::aero::LiftSlope::Constant { value: slope },
-                    time: Some(s.time_s),
+                let aero = CompressibleSettings {
+                    strip: crate::physics::aero::AeroSettings {
+                        model: variant.model,
+                        lift_slope: crate::physics::aero::LiftSlope::Constant { value: slope },
+                        time: Some(s.time_s),
+                    },
+                    compressibility: cs,
                 };
                 inputs.push(StateInput {
                     modal: modal.clone(),
