@@ -347,14 +347,14 @@ pub struct CfdFlow<'a> {
     pub mean_chord: f64,
 }
 
-/// Flutter at each evaluation time for every aerodynamic variant: the structure at the span
-/// of that time (the final span after the morph), each variant's aerodynamic model with the
-/// CFD slope, and the same with the thin-airfoil slope, side by side.
-pub fn flutter_vs_time(
+/// The p-k problems of the coupling, in the order [`flutter_vs_time`] reads them: per
+/// variant, per evaluation time, the CFD slope then the thin-airfoil slope, each on the
+/// structure of that time's span.
+fn coupled_inputs(
     setup: &FlutterSetup,
-    cfd: CfdFlow<'_>,
+    cfd: &CfdFlow<'_>,
     samples: &[SlopeRow],
-) -> Result<Vec<FlutterTimeRow>, AnalysisError> {
+) -> Result<Vec<StateInput<CompressibleSettings>>, AnalysisError> {
     let first = setup.variants.first().map_or("", |v| v.name.as_str());
     let mut modals = Vec::with_capacity(samples.len());
     for s in samples {
@@ -395,6 +395,18 @@ pub fn flutter_vs_time(
             }
         }
     }
+    Ok(inputs)
+}
+
+/// Flutter at each evaluation time for every aerodynamic variant: the structure at the span
+/// of that time (the final span after the morph), each variant's aerodynamic model with the
+/// CFD slope, and the same with the thin-airfoil slope, side by side.
+pub fn flutter_vs_time(
+    setup: &FlutterSetup,
+    cfd: CfdFlow<'_>,
+    samples: &[SlopeRow],
+) -> Result<Vec<FlutterTimeRow>, AnalysisError> {
+    let inputs = coupled_inputs(setup, &cfd, samples)?;
     let results = flutter::solve_states(&inputs, &setup.flight, &setup.solver, setup.threads);
     let q = 0.5 * cfd.rho * cfd.speed * cfd.speed;
     let mut rows = Vec::with_capacity(samples.len() * setup.variants.len());
