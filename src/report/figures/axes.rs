@@ -44,12 +44,22 @@ pub fn tick_label(v: &f64) -> String {
     if s == "-0" { "0".to_string() } else { s }
 }
 
+/// Horizontal pixels per x tick label: room for a label such as `0.035` at the tick font
+/// size with a gap, so the labels of a half-width panel do not run into each other.
+const PX_PER_X_LABEL: u32 = 170;
+
+/// At most this many x tick labels on a chart of `width_px` (3 to 10).
+fn x_label_count(width_px: u32) -> usize {
+    (width_px / PX_PER_X_LABEL).clamp(3, 10) as usize
+}
+
 /// Draw the grid, the tick labels and the axis descriptions of a chart.
 pub(super) fn mesh<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Xy>,
     x_desc: &str,
     y_desc: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (width_px, _) = chart.plotting_area().dim_in_pixel();
     chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -61,7 +71,7 @@ pub(super) fn mesh<DB: DrawingBackend>(
         .bold_line_style(GRID_BOLD.stroke_width(pt(line::GRID)))
         .light_line_style(GRID_LIGHT.stroke_width(pt(line::GRID)))
         .max_light_lines(4)
-        .x_labels(10)
+        .x_labels(x_label_count(width_px))
         .y_labels(8)
         .x_label_formatter(&tick_label)
         .y_label_formatter(&tick_label)
@@ -81,6 +91,14 @@ mod tests {
         let r = padded_range([5.0], 0.1, None).unwrap();
         assert!((r.start - 4.5).abs() < 1e-12 && (r.end - 5.5).abs() < 1e-12);
         assert!(padded_range([f64::NAN], 0.1, None).is_none());
+    }
+
+    #[test]
+    fn narrow_panels_get_fewer_x_labels() {
+        assert_eq!(x_label_count(1600), 9);
+        assert_eq!(x_label_count(700), 4);
+        assert_eq!(x_label_count(200), 3);
+        assert_eq!(x_label_count(5000), 10);
     }
 
     #[test]
