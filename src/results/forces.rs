@@ -5,10 +5,8 @@ use serde::{Deserialize, Serialize};
 use super::CsvFile;
 use crate::physics::morph::Phase;
 
-/// One row of `forces.csv`: one sample of the force history.
-///
-/// The force and lift columns are named with a capital `N` (`fx_N`, `lift_N`), unlike
-/// `lift_n` of `flutter_vs_time.csv`.
+/// One row of `forces.csv`: one sample of the force history. Column names are snake_case with
+/// their unit last (`fx_n` in N, `lift_n` in N), as in every result file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForceRow {
     /// Time from the start of the morph, s.
@@ -18,16 +16,12 @@ pub struct ForceRow {
     /// Planform area A(t) = S(t)·c̄, m².
     pub area_m2: f64,
     /// Total force, x component, N.
-    #[serde(rename = "fx_N")]
     pub fx_n: f64,
     /// Total force, y component, N.
-    #[serde(rename = "fy_N")]
     pub fy_n: f64,
     /// Total force, z component, N.
-    #[serde(rename = "fz_N")]
     pub fz_n: f64,
     /// Lift L = F·ê, N.
-    #[serde(rename = "lift_N")]
     pub lift_n: f64,
     /// C_L = L/(q A(t)) with the instantaneous area, unsmoothed.
     pub cl: f64,
@@ -44,7 +38,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn columns_keep_their_capital_n_and_round_trip() {
+    fn columns_are_snake_case_with_units_and_round_trip() {
         let dir = tempfile::tempdir().unwrap();
         let row = ForceRow {
             time_s: 0.5,
@@ -61,7 +55,7 @@ mod tests {
         let text = std::fs::read_to_string(p).unwrap();
         assert_eq!(
             text.lines().next().unwrap(),
-            "time_s,span_m,area_m2,fx_N,fy_N,fz_N,lift_N,cl,phase"
+            "time_s,span_m,area_m2,fx_n,fy_n,fz_n,lift_n,cl,phase"
         );
         assert_eq!(
             crate::results::read_rows::<ForceRow>(dir.path()).unwrap(),

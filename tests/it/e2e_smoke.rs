@@ -295,12 +295,12 @@ fn compare_forces(got: &Path, want: &Path, rtol: f64) -> f64 {
             "{a:?} vs {b:?}"
         );
         assert_eq!(a["phase"], b["phase"]);
-        let mag = ["fx_N", "fy_N", "fz_N"]
+        let mag = ["fx_n", "fy_n", "fz_n"]
             .iter()
             .map(|c| num(b, c).powi(2))
             .sum::<f64>()
             .sqrt();
-        for c in ["fx_N", "fy_N", "fz_N", "lift_N"] {
+        for c in ["fx_n", "fy_n", "fz_n", "lift_n"] {
             let d = rel(num(a, c), num(b, c), mag);
             worst = worst.max(d);
             assert!(
@@ -462,7 +462,7 @@ fn smoke_lift_grows_with_span_and_flutter_speeds_are_finite() {
     let forces = read_csv(&results.join("forces.csv"));
     assert!(forces.len() >= 20, "{} force rows", forces.len());
     for r in &forces {
-        let lift = num(r, "lift_N");
+        let lift = num(r, "lift_n");
         assert!(lift.is_finite() && lift > 0.0, "lift {lift} at {:?}", r);
     }
     // Lift grows with span during the morph: median lift over the last quarter of the morph
@@ -473,7 +473,7 @@ fn smoke_lift_grows_with_span_and_flutter_speeds_are_finite() {
     let morph: Vec<(f64, f64, f64)> = forces
         .iter()
         .filter(|r| r["phase"] == "morph")
-        .map(|r| (num(r, "time_s"), num(r, "span_m"), num(r, "lift_N")))
+        .map(|r| (num(r, "time_s"), num(r, "span_m"), num(r, "lift_n")))
         .collect();
     let t_end = SMOKE_MORPH_DURATION;
     let first: Vec<_> = morph

@@ -127,7 +127,7 @@ fn stub_history_reads_back_and_gives_lifting_line_slopes() {
     assert_eq!(
         r.headers().unwrap().iter().collect::<Vec<_>>(),
         [
-            "time_s", "span_m", "area_m2", "fx_N", "fy_N", "fz_N", "lift_N", "cl", "phase"
+            "time_s", "span_m", "area_m2", "fx_n", "fy_n", "fz_n", "lift_n", "cl", "phase"
         ]
     );
     assert_eq!(r.records().count(), 2800);

@@ -165,6 +165,11 @@ fn push_vector(s: &mut String, v: [f64; 3], field: &str) -> Result<(), FormatErr
 
 /// Shortest round-trip text of a finite real, in a form OpenFOAM's reader accepts.
 fn real_text(x: f64) -> String {
+    // Binary noise of arithmetic on decimal inputs (0.6 × 1.5 = 0.8999999999999999) is
+    // dropped: the value is rounded to 15 significant digits (every 15-digit decimal survives a
+    // round trip through f64, so this changes a value by at most half a unit in its 15th
+    // digit), then printed shortest round-trip.
+    let x = significant_15(x);
     if x == 0.0 {
         return "0".into();
     }
@@ -176,6 +181,11 @@ fn real_text(x: f64) -> String {
         // LowerExp is shortest round-trip too: 1.5e-5, 2e20.
         format!("{x:e}")
     }
+}
+
+/// `x` rounded to 15 significant digits.
+fn significant_15(x: f64) -> f64 {
+    format!("{x:.14e}").parse().unwrap_or(x)
 }
 
 /// An OpenFOAM word (keyword value, model name, solver name, region name): starts with a
@@ -388,8 +398,13 @@ mod tests {
             123456.789,
         ] {
             let s = number(x, "a").unwrap();
-            assert_eq!(s.as_str().parse::<f64>().unwrap(), x, "{s}");
+            let back = s.as_str().parse::<f64>().unwrap();
+            assert!((back - x).abs() <= 5e-15 * x.abs(), "{s}");
         }
+        // Binary noise of arithmetic on decimals is not written.
+        assert_eq!(number(0.6 * 1.5, "a").unwrap().as_str(), "0.9");
+        assert_eq!(number(5.0 * 1.5e-5, "a").unwrap().as_str(), "7.5e-5");
+        assert_eq!(number(0.1 + 0.2, "a").unwrap().as_str(), "0.3");
         assert_eq!(number(20.0, "a").unwrap().as_str(), "20");
         assert_eq!(number(1.5e-5, "a").unwrap().as_str(), "1.5e-5");
         assert_eq!(number(-0.0, "a").unwrap().as_str(), "0");
