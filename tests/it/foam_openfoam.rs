@@ -187,7 +187,13 @@ fn smoke_case_meshes_and_runs() {
     let tip_pts: std::collections::HashSet<usize> =
         mesh.patch_points("tip").unwrap().into_iter().collect();
     assert_eq!(ours.len(), wing_pts.len(), "one entry per wing patch point");
-    let vtip = params.tip_speed();
+    // The tip speed as the dictionaries carry it (every value passes the formatter's
+    // 15-significant-digit rounding, the tip patch's as well as the wing list's).
+    let vtip: f64 = pipeline::cfd::foam::format::number(params.tip_speed(), "tip")
+        .unwrap()
+        .as_str()
+        .parse()
+        .unwrap();
     let mut n_root = 0;
     for (v, &l) in ours.iter().zip(&wing_pts) {
         let y = mesh.points[l][1];
