@@ -42,6 +42,10 @@ pub struct Provenance {
     /// Free-form notes.
     #[serde(default)]
     pub notes: Option<String>,
+    /// The resolved CFD inputs the recording was made from (matched against a spec before a
+    /// replay; their shape is the pipeline's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<serde_json::Value>,
 }
 
 /// A recorded run: the force source of the `canned` backend.

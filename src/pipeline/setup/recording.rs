@@ -3,23 +3,20 @@
 //! any of them differs from the spec's, with every difference listed. Post-processing settings
 //! (slope window, evaluation times) are not inputs of the recording and may differ.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
 use super::cfd::CfdInputs;
+use crate::cfd::forces::canned::Recording;
 use crate::engine::fingerprint::flatten;
-
-/// The largest `provenance.json` read, bytes.
-const MAX_PROVENANCE_BYTES: u64 = 1 << 20;
 
 /// Why a recording cannot be replayed for a spec.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordingError {
-    /// The provenance file cannot be read.
-    #[error("{path}: {message}")]
-    Unreadable { path: PathBuf, message: String },
+    /// The provenance file cannot be read (missing, a link, too large, not JSON or YAML).
+    #[error(transparent)]
+    Unreadable(#[from] crate::cfd::forces::ForceError),
     /// The provenance does not say which inputs the recording was made from.
     #[error(
         "{path}: no `inputs` (the resolved CFD inputs the recording was made from), so it cannot be matched against the spec; add them or record the run again"
@@ -40,10 +37,18 @@ pub enum RecordingError {
     },
 }
 
-/// Check that the recording in `dir` was made from `inputs`.
+/// Check that the recording in `dir` was made from `inputs`. Its provenance is read as the
+/// replay reads it (confined to the recording, bounded).
 pub fn check(dir: &Path, inputs: &CfdInputs) -> Result<(), RecordingError> {
-    let path = dir.join("provenance.json");
-    let recorded = read_inputs(&path)?;
+    let (provenance, path) = Recording::new(dir).provenance()?;
+    let recorded = provenance
+        .inputs
+        .ok_or_else(|| RecordingError::NoInputs { path: path.clone() })?;
+    let recorded: CfdInputs =
+        serde_path_to_error::deserialize(&recorded).map_err(|e| RecordingError::BadInputs {
+            path,
+            message: e.to_string(),
+        })?;
     let differences = differences(inputs, &recorded);
     if differences.is_empty() {
         Ok(())
@@ -53,35 +58,6 @@ pub fn check(dir: &Path, inputs: &CfdInputs) -> Result<(), RecordingError> {
             differences,
         })
     }
-}
-
-/// The `inputs` of a provenance file (a regular file, not a link, at most 1 MiB).
-fn read_inputs(path: &Path) -> Result<CfdInputs, RecordingError> {
-    let unreadable = |message: String| RecordingError::Unreadable {
-        path: path.to_path_buf(),
-        message,
-    };
-    let meta = std::fs::symlink_metadata(path).map_err(|e| unreadable(e.to_string()))?;
-    if !meta.is_file() {
-        return Err(unreadable("expected a regular file".into()));
-    }
-    let mut text = String::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_PROVENANCE_BYTES + 1).read_to_string(&mut text))
-        .map_err(|e| unreadable(e.to_string()))?;
-    if text.len() as u64 > MAX_PROVENANCE_BYTES {
-        return Err(unreadable(format!(
-            "larger than {MAX_PROVENANCE_BYTES} bytes"
-        )));
-    }
-    let v: Value = serde_json::from_str(&text).map_err(|e| unreadable(e.to_string()))?;
-    let inputs = v.get("inputs").ok_or_else(|| RecordingError::NoInputs {
-        path: path.to_path_buf(),
-    })?;
-    serde_path_to_error::deserialize(inputs).map_err(|e| RecordingError::BadInputs {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
 }
 
 /// Each field that differs, as `cfd.<field>: spec A, recording B`.

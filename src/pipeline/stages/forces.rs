@@ -13,9 +13,10 @@ use crate::cfd::forces::canned::Recording;
 use crate::cfd::forces::source::{ForceSource, OpenFoamCase, Origin};
 use crate::cfd::forces::stub::{Stub, StubConfig};
 use crate::cfd::slopes;
-use crate::engine::fingerprint::{canonical_json, sha256_hex};
+use crate::engine::fingerprint::{canonical_json, sha256_hex, sha256_hex_of};
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::physics::morph::MorphSchedule;
+use crate::pipeline::setup::CfdSetup;
 use crate::results::ForceRow;
 use crate::spec::AeroBackend;
 
@@ -31,16 +32,8 @@ pub struct Forces<'a> {
 #[derive(Serialize)]
 struct Inputs<'a> {
     source: Source<'a>,
-    coverage: Coverage,
+    coverage: RunTimes,
     lift: LiftInputs<'a>,
-}
-
-/// The run's times the history must cover.
-#[derive(Serialize)]
-struct Coverage {
-    duration: f64,
-    settle: f64,
-    time_step: f64,
 }
 
 /// The source of the history, by backend (a recording by its content, not its path).
@@ -122,17 +115,11 @@ impl Stage for Forces<'_> {
             schedule: &s.schedule,
             lift_direction: s.lift_direction,
         };
-        let m = &cfd.inputs.morph;
-        let coverage = Coverage {
-            duration: m.duration,
-            settle: m.settle,
-            time_step: cfd.inputs.solver.time_step,
-        };
         inputs_under(
             "cfd",
             &Inputs {
                 source,
-                coverage,
+                coverage: run_times(cfd),
                 lift,
             },
         )
@@ -141,12 +128,7 @@ impl Stage for Forces<'_> {
         let cfd = self.env.cfd()?;
         // Read what the run needs (up to its end time, bounded per file), then check that
         // every phase is covered without a gap.
-        let m = &cfd.inputs.morph;
-        let run = RunTimes {
-            duration: m.duration,
-            settle: m.settle,
-            time_step: cfd.inputs.solver.time_step,
-        };
+        let run = run_times(cfd);
         let sourced = self.source()?.read(&run.query()).map_err(failed)?;
         run.check(&sourced.history).map_err(failed)?;
         if let Origin::Canned {
@@ -181,26 +163,14 @@ impl Stage for Forces<'_> {
     }
 }
 
-/// SHA-256 of a file's bytes, streamed (a large file costs time, not memory).
-fn file_hash(path: &Path) -> Option<String> {
-    use sha2::Digest;
-    let mut hasher = sha2::Sha256::new();
-    let mut f = std::fs::File::open(path).ok()?;
-    let mut buf = vec![0u8; 1 << 16];
-    loop {
-        let n = std::io::Read::read(&mut f, &mut buf).ok()?;
-        if n == 0 {
-            break;
-        }
-        hasher.update(&buf[..n]);
+/// The times the run simulates, which its force history must cover.
+fn run_times(cfd: &CfdSetup) -> RunTimes {
+    let m = &cfd.inputs.morph;
+    RunTimes {
+        duration: m.duration,
+        settle: m.settle,
+        time_step: cfd.inputs.solver.time_step,
     }
-    Some(
-        hasher
-            .finalize()
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect(),
-    )
 }
 
 /// Content hash of a recording directory (relative file names and their bytes; symbolic
@@ -220,7 +190,8 @@ fn content_hash(dir: &Path) -> Option<String> {
             .ok()?
             .to_string_lossy()
             .into_owned();
-        entries.insert(rel, file_hash(e.path())?);
+        let file = std::fs::File::open(e.path()).ok()?;
+        entries.insert(rel, sha256_hex_of(file).ok()?);
     }
     if entries.is_empty() {
         return None;
