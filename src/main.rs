@@ -354,7 +354,14 @@ fn print_cfd_summary(path: &Path) -> Result<()> {
     for v in variants {
         let mine: Vec<&FlutterTimeRow> = rows.iter().filter(|r| r.variant == v).collect();
         let picks = [
-            ("start of the morph", mine.first().copied()),
+            (
+                "initial (steady)",
+                mine.iter().find(|r| r.phase == Phase::Initial).copied(),
+            ),
+            (
+                "start of the morph",
+                mine.iter().find(|r| r.phase == Phase::Morph).copied(),
+            ),
             (
                 "end of the morph",
                 mine.iter().rev().find(|r| r.phase == Phase::Morph).copied(),

@@ -18,7 +18,7 @@
 
 use serde::Serialize;
 
-use crate::cfd::forces::History;
+use crate::cfd::forces::{History, SteadyForce};
 use crate::physics::morph::{MorphSchedule, Phase};
 use crate::results::{ForceRow, SlopeRow};
 
@@ -236,6 +236,27 @@ pub fn force_rows(history: &History, cfg: &SlopeConfig) -> Result<Vec<ForceRow>,
         .collect())
 }
 
+/// The row of `forces.csv` at t = 0 from the converged steady initialisation (phase
+/// `initial`; the initial span's area).
+pub fn initial_row(steady: &SteadyForce, cfg: &SlopeConfig) -> Result<ForceRow, SlopeError> {
+    check(cfg)?;
+    let q = dynamic_pressure(cfg.rho, cfg.speed);
+    let area = cfg.schedule.planform_area(cfg.mean_chord, 0.0);
+    let f = steady.force;
+    let l = lift(f, cfg.lift_direction);
+    Ok(ForceRow {
+        time_s: 0.0,
+        span_m: cfg.schedule.span(0.0),
+        area_m2: area,
+        fx_n: f[0],
+        fy_n: f[1],
+        fz_n: f[2],
+        lift_n: l,
+        cl: lift_coefficient(l, q, area),
+        phase: Phase::Initial,
+    })
+}
+
 /// The evaluation times for a history spanning [first, last].
 pub fn eval_times(eval: &EvalTimes, first: f64, last: f64) -> Result<Vec<f64>, SlopeError> {
     match eval {
@@ -337,6 +358,8 @@ pub fn slope_rows(
                 .collect()
         }
     };
+    // t = 0 is the steady initial state when the history starts with it.
+    let initial = first.phase == Phase::Initial;
     Ok(at
         .iter()
         .zip(cl1.iter().zip(&slope))
@@ -345,7 +368,11 @@ pub fn slope_rows(
             span_m: cfg.schedule.span(t),
             cl,
             slope_per_rad: a,
-            phase: cfg.schedule.phase(t),
+            phase: if initial && t <= first.time_s {
+                Phase::Initial
+            } else {
+                cfg.schedule.phase(t)
+            },
         })
         .collect())
 }

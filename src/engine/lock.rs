@@ -109,17 +109,28 @@ impl WorkLock {
             .truncate(false)
             .open(&path)
             .map_err(io_err)?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                let holder = read_holder(&mut file);
-                return Err(LockError::Held {
-                    work: work.to_path_buf(),
-                    path,
-                    holder,
-                });
+        // A lock this process released a moment ago can still be held by a child it is
+        // starting: between fork and exec the child shares the open file description (and so
+        // the flock) until exec closes it. Such a lock names this PID; wait it out briefly.
+        let mut tries = 0;
+        loop {
+            match file.try_lock() {
+                Ok(()) => break,
+                Err(TryLockError::WouldBlock) => {
+                    let holder = read_holder(&mut file);
+                    if holder.pid == Some(std::process::id()) && tries < 100 {
+                        tries += 1;
+                        std::thread::sleep(std::time::Duration::from_millis(10));
+                        continue;
+                    }
+                    return Err(LockError::Held {
+                        work: work.to_path_buf(),
+                        path,
+                        holder,
+                    });
+                }
+                Err(TryLockError::Error(e)) => return Err(io_err(e)),
             }
-            Err(TryLockError::Error(e)) => return Err(io_err(e)),
         }
         let text = Holder::current().to_text();
         file.set_len(0)

@@ -23,6 +23,8 @@ pub struct MorphSchedule {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
+    /// The steady flow before the morph starts (t = 0, from the steady initialisation).
+    Initial,
     /// Span extending (structure and aerodynamics vary).
     Morph,
     /// Span fixed, flow settling (only the aerodynamics vary).

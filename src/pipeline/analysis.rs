@@ -3,8 +3,11 @@
 
 use serde::Serialize;
 
-use crate::physics::aero::{AeroError, CompressibilitySettings, CompressibleSettings};
+use crate::physics::aero::{
+    AeroError, CompressibilitySettings, CompressibleSettings, MACH_WARNING,
+};
 use crate::physics::flutter::{self, FlutterError, StateInput, StateResult};
+use crate::physics::morph::Phase;
 use crate::physics::structure::StructureError;
 use crate::pipeline::model;
 use crate::pipeline::setup::FlutterSetup;
@@ -12,6 +15,7 @@ use crate::results::summary::{change_pct, one_per_state};
 use crate::results::{
     CrossingSummary, FlutterTimeRow, SlopeRow, Summary, SummaryRow, VariantSummary, VgRow,
 };
+use crate::spec::F06States;
 
 /// Errors of the flutter stage, naming the variant and state.
 #[derive(Debug, thiserror::Error)]
@@ -53,8 +57,20 @@ pub struct SolvedState {
     pub p: f64,
     /// Semi-span, m.
     pub span_m: f64,
+    /// CFD-coupled states: the evaluation time, s, and its phase (`None` for analytical states).
+    pub time: Option<(f64, Phase)>,
     /// The p-k result.
     pub result: StateResult,
+}
+
+impl SolvedState {
+    // How the state is named in messages: `t = 0.4 s` for CFD states, `p = 0.1` otherwise.
+    fn label(&self) -> String {
+        match self.time {
+            Some((t, _)) => format!("t = {t} s"),
+            None => format!("p = {}", self.p),
+        }
+    }
 }
 
 /// All states of one aerodynamic variant.
@@ -69,16 +85,36 @@ pub struct VariantResult {
     pub warnings: Vec<String>,
 }
 
-// A warning per state whose flutter speed lies above Mach 0.3 with an incompressible slope.
+// One warning for the states whose flutter speed lies above Mach 0.3 with an incompressible
+// slope: the state when there is one, else how many and the range of speeds and Mach numbers.
 fn mach_warnings(cs: &CompressibilitySettings, states: &[SolvedState]) -> Vec<String> {
-    states
+    let hits: Vec<(&SolvedState, crate::physics::aero::MachWarning)> = states
         .iter()
-        .filter_map(|s| {
-            let f = s.result.flutter?;
-            cs.mach_warning(f.speed)
-                .map(|w| format!("p = {}: {w}", s.p))
-        })
-        .collect()
+        .filter_map(|s| Some((s, cs.mach_warning(s.result.flutter?.speed)?)))
+        .collect();
+    let (Some(first), Some(last)) = (hits.first(), hits.last()) else {
+        return Vec::new();
+    };
+    if hits.len() == 1 {
+        return vec![format!("{}: {}", first.0.label(), first.1)];
+    }
+    let (lo, hi) = hits
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (_, w)| {
+            (lo.min(w.speed), hi.max(w.speed))
+        });
+    vec![format!(
+        "{} of {} states ({} to {}): flutter speeds {:.2}-{:.2} m/s are at Mach {:.3}-{:.3} > {MACH_WARNING} \
+         with an incompressible lift slope (consider `compressibility: prandtl_glauert`)",
+        hits.len(),
+        states.len(),
+        first.0.label(),
+        last.0.label(),
+        lo,
+        hi,
+        cs.mach(lo),
+        cs.mach(hi)
+    )]
 }
 
 /// Solve every variant at every morph state of the setup.
@@ -128,6 +164,7 @@ pub fn sweep(setup: &FlutterSetup) -> Result<Vec<VariantResult>, AnalysisError> 
             states.push(SolvedState {
                 p,
                 span_m: setup.structure.semi_span(p),
+                time: None,
                 result,
             });
         }
@@ -206,6 +243,8 @@ fn state_row(variant: &str, s: &SolvedState, base: Option<f64>) -> SummaryRow {
         crossing_speed_m_s: None,
         crossing_frequency_hz: None,
         is_flutter: false,
+        time_s: s.time.map(|t| t.0),
+        phase: s.time.map(|t| t.1),
     }
 }
 
@@ -221,10 +260,13 @@ pub fn vg_rows(results: &[VariantResult]) -> Vec<VgRow> {
                     mode: pt.mode,
                     speed_m_s: pt.speed,
                     damping: pt.damping,
+                    damping_g: crate::results::nastran::nastran_damping(pt),
                     frequency_rad_s: pt.frequency_rad_s,
                     frequency_hz: pt.frequency_rad_s / std::f64::consts::TAU,
                     k: pt.k,
                     converged: pt.converged,
+                    time_s: s.time.map(|t| t.0),
+                    phase: s.time.map(|t| t.1),
                 });
             }
         }
@@ -249,25 +291,28 @@ pub struct Written {
     pub vg_csv: std::path::PathBuf,
     /// `summary.json`.
     pub summary_json: std::path::PathBuf,
-    /// `flutter_summary.f06`: the first state of each variant as NASTRAN SOL 145 flutter
-    /// summary pages (a subcase per variant).
+    /// `flutter_summary.f06`: the chosen states of each variant (`report.f06`) as NASTRAN
+    /// SOL 145 flutter summary pages (a subcase per variant and state).
     pub f06: std::path::PathBuf,
 }
 
-/// The NASTRAN-like flutter summary of the first state of every variant (subcase i + 1 is
-/// variant i).
-pub fn f06_text(name: &str, results: &[VariantResult]) -> String {
+/// The NASTRAN-like flutter summary of the chosen states of every variant, a subcase each
+/// (numbered from 1 in variant, then state order).
+pub fn f06_text(name: &str, results: &[VariantResult], states: F06States) -> String {
     use crate::results::nastran::{F06Heading, flutter_summary_f06};
     let mut text = String::new();
-    for (i, v) in results.iter().enumerate() {
-        let Some(s) = v.states.first() else { continue };
-        let heading = F06Heading {
-            title: format!("{} {} p = {}", name, v.variant, s.p),
-            subcase: i as u32 + 1,
-            mach: 0.0,
-            density_ratio: 1.0,
-        };
-        text.push_str(&flutter_summary_f06(&heading, &s.result.points));
+    let mut subcase = 0;
+    for v in results {
+        for s in &v.states[states.pick(v.states.len())] {
+            subcase += 1;
+            let heading = F06Heading {
+                title: format!("{} {} {}", name, v.variant, s.label()),
+                subcase,
+                mach: 0.0,
+                density_ratio: 1.0,
+            };
+            text.push_str(&flutter_summary_f06(&heading, &s.result.points));
+        }
     }
     text
 }
@@ -280,6 +325,7 @@ pub fn write<S: Serialize>(
     inputs: &S,
     provenance: &crate::results::Provenance,
     results: &[VariantResult],
+    f06: F06States,
 ) -> Result<Written, crate::results::ResultsError> {
     let rows = summary_rows(results);
     let written = Written {
@@ -288,7 +334,7 @@ pub fn write<S: Serialize>(
         summary_json: results_dir.join(Summary::<()>::FILE),
         f06: results_dir.join("flutter_summary.f06"),
     };
-    crate::atomic::write_str(&written.f06, &f06_text(name, results)).map_err(|source| {
+    crate::atomic::write_str(&written.f06, &f06_text(name, results, f06)).map_err(|source| {
         crate::results::ResultsError::Write {
             path: written.f06.clone(),
             source,
@@ -398,6 +444,16 @@ fn coupled_inputs(
     Ok(inputs)
 }
 
+/// The coupled solution: the rows of `flutter_vs_time.csv` and, per variant, the states
+/// solved with the CFD slope (one per evaluation time) for the full outputs.
+#[derive(Debug, Clone)]
+pub struct CoupledResults {
+    /// Rows of `flutter_vs_time.csv` (per variant, per evaluation time).
+    pub rows: Vec<FlutterTimeRow>,
+    /// Per variant, the CFD-slope states in time order.
+    pub variants: Vec<VariantResult>,
+}
+
 /// Flutter at each evaluation time for every aerodynamic variant: the structure at the span
 /// of that time (the final span after the morph), each variant's aerodynamic model with the
 /// CFD slope, and the same with the thin-airfoil slope, side by side.
@@ -405,17 +461,18 @@ pub fn flutter_vs_time(
     setup: &FlutterSetup,
     cfd: CfdFlow<'_>,
     samples: &[SlopeRow],
-) -> Result<Vec<FlutterTimeRow>, AnalysisError> {
+) -> Result<CoupledResults, AnalysisError> {
     let inputs = coupled_inputs(setup, &cfd, samples)?;
     let results = flutter::solve_states(&inputs, &setup.flight, &setup.solver, setup.threads);
-    let q = 0.5 * cfd.rho * cfd.speed * cfd.speed;
     let mut rows = Vec::with_capacity(samples.len() * setup.variants.len());
+    let mut variants = Vec::with_capacity(setup.variants.len());
     let mut pairs = results.chunks(2);
     for variant in &setup.variants {
+        let mut states = Vec::with_capacity(samples.len());
         for (s, pair) in samples.iter().zip(pairs.by_ref()) {
             let p = cfd.schedule.extension(s.time_s);
             let get = |i: usize| match &pair[i] {
-                Ok(r) => Ok(r.flutter),
+                Ok(r) => Ok(r.clone()),
                 Err(e) => Err(AnalysisError::Flutter {
                     variant: variant.name.clone(),
                     p,
@@ -424,24 +481,52 @@ pub fn flutter_vs_time(
             };
             let with_cfd = get(0)?;
             let thin = get(1)?;
-            rows.push(FlutterTimeRow {
-                variant: variant.name.clone(),
-                time_s: s.time_s,
-                phase: s.phase,
-                span_m: s.span_m,
+            rows.push(time_row(&variant.name, setup, &cfd, s, &with_cfd, &thin));
+            states.push(SolvedState {
                 p,
-                structural_span_m: setup.structure.semi_span(p),
-                lift_n: s.cl * q * cfd.schedule.planform_area(cfd.mean_chord, s.time_s),
-                cl: s.cl,
-                cfd_slope_per_rad: s.slope_per_rad,
-                flutter_speed_cfd_m_s: with_cfd.map(|f| f.speed),
-                flutter_frequency_cfd_hz: with_cfd
-                    .map(|f| f.frequency_rad_s / std::f64::consts::TAU),
-                flutter_speed_thin_airfoil_m_s: thin.map(|f| f.speed),
-                flutter_frequency_thin_airfoil_hz: thin
-                    .map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+                span_m: setup.structure.semi_span(p),
+                time: Some((s.time_s, s.phase)),
+                result: with_cfd,
             });
         }
+        let cs = variant.compressibility;
+        variants.push(VariantResult {
+            variant: variant.name.clone(),
+            warnings: mach_warnings(&cs, &states)
+                .into_iter()
+                .map(|w| format!("variant `{}` (CFD slope), {w}", variant.name))
+                .collect(),
+            states,
+        });
     }
-    Ok(rows)
+    Ok(CoupledResults { rows, variants })
+}
+
+// A row of `flutter_vs_time.csv`: the state with the CFD slope and with the thin-airfoil one.
+fn time_row(
+    variant: &str,
+    setup: &FlutterSetup,
+    cfd: &CfdFlow<'_>,
+    s: &SlopeRow,
+    with_cfd: &StateResult,
+    thin: &StateResult,
+) -> FlutterTimeRow {
+    let q = 0.5 * cfd.rho * cfd.speed * cfd.speed;
+    let p = cfd.schedule.extension(s.time_s);
+    let (with_cfd, thin) = (with_cfd.flutter, thin.flutter);
+    FlutterTimeRow {
+        variant: variant.to_string(),
+        time_s: s.time_s,
+        phase: s.phase,
+        span_m: s.span_m,
+        p,
+        structural_span_m: setup.structure.semi_span(p),
+        lift_n: s.cl * q * cfd.schedule.planform_area(cfd.mean_chord, s.time_s),
+        cl: s.cl,
+        cfd_slope_per_rad: s.slope_per_rad,
+        flutter_speed_cfd_m_s: with_cfd.map(|f| f.speed),
+        flutter_frequency_cfd_hz: with_cfd.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+        flutter_speed_thin_airfoil_m_s: thin.map(|f| f.speed),
+        flutter_frequency_thin_airfoil_hz: thin.map(|f| f.frequency_rad_s / std::f64::consts::TAU),
+    }
 }

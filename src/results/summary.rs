@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::CsvFile;
 pub use crate::physics::flutter::CrossingKind;
+use crate::physics::morph::Phase;
 
 /// One row of `flutter_summary.csv`: one crossing (or none) of one morph state of one
 /// aerodynamic variant.
@@ -51,6 +52,13 @@ pub struct SummaryRow {
     pub crossing_frequency_hz: Option<f64>,
     /// Whether this crossing is the flutter point (the state's first onset).
     pub is_flutter: bool,
+    /// CFD-coupled runs: the evaluation time of the state, s from the morph start (empty for
+    /// analytical states).
+    #[serde(default)]
+    pub time_s: Option<f64>,
+    /// CFD-coupled runs: `initial`, `morph` or `settle` (empty for analytical states).
+    #[serde(default)]
+    pub phase: Option<Phase>,
 }
 
 impl CsvFile for SummaryRow {
@@ -67,7 +75,11 @@ pub fn change_pct(v: f64, base: f64) -> f64 {
 pub fn one_per_state(rows: &[SummaryRow]) -> Vec<SummaryRow> {
     let mut out: Vec<SummaryRow> = Vec::new();
     for r in rows {
-        let same = |o: &SummaryRow| o.variant == r.variant && o.p.to_bits() == r.p.to_bits();
+        let same = |o: &SummaryRow| {
+            o.variant == r.variant
+                && o.p.to_bits() == r.p.to_bits()
+                && o.time_s.map(f64::to_bits) == r.time_s.map(f64::to_bits)
+        };
         if !out.last().is_some_and(same) {
             out.push(r.clone());
         }
@@ -112,6 +124,8 @@ mod tests {
             crossing_speed_m_s: Some(27.0),
             crossing_frequency_hz: None,
             is_flutter: true,
+            time_s: None,
+            phase: None,
         };
         let p = crate::results::write_rows(dir.path(), std::slice::from_ref(&row)).unwrap();
         assert!(p.ends_with("flutter_summary.csv"));
@@ -125,7 +139,7 @@ mod tests {
         );
         assert_eq!(
             lines.next().unwrap(),
-            "qs,0.0,13.5,27.0,,,,,1T,1,0.0,0,onset,1T,1,27.0,,true"
+            "qs,0.0,13.5,27.0,,,,,1T,1,0.0,0,onset,1T,1,27.0,,true,,"
         );
         assert_eq!(
             crate::results::read_rows::<SummaryRow>(dir.path()).unwrap(),

@@ -68,6 +68,9 @@ pub struct CrossingSummary {
     pub frequency_hz: f64,
     /// Whether it is the state's flutter point (its first onset).
     pub is_flutter: bool,
+    /// CFD-coupled runs: the state's evaluation time, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_s: Option<f64>,
 }
 
 impl CrossingSummary {
@@ -81,6 +84,7 @@ impl CrossingSummary {
             speed_m_s: r.crossing_speed_m_s?,
             frequency_hz: r.crossing_frequency_hz?,
             is_flutter: r.is_flutter,
+            time_s: r.time_s,
         })
     }
 }

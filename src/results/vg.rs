@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::CsvFile;
+use crate::physics::morph::Phase;
 
 /// One row of `vg.csv`: one tracked mode at one speed of one morph state of one variant.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -17,6 +18,8 @@ pub struct VgRow {
     pub speed_m_s: f64,
     /// Damping ratio ζ = −Re(p)/|p| (negative: unstable).
     pub damping: f64,
+    /// NASTRAN's damping g = 2 Re(p)/Im(p) (positive: unstable; −2ζ for a real root).
+    pub damping_g: f64,
     /// Frequency Im(p), rad/s.
     pub frequency_rad_s: f64,
     /// Frequency, Hz.
@@ -25,6 +28,12 @@ pub struct VgRow {
     pub k: f64,
     /// Whether the p-k iteration converged at this point.
     pub converged: bool,
+    /// CFD-coupled runs: the evaluation time of the state, s (empty for analytical states).
+    #[serde(default)]
+    pub time_s: Option<f64>,
+    /// CFD-coupled runs: `initial`, `morph` or `settle` (empty for analytical states).
+    #[serde(default)]
+    pub phase: Option<Phase>,
 }
 
 impl CsvFile for VgRow {

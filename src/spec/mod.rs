@@ -19,6 +19,7 @@ pub mod cfd;
 pub mod flight;
 pub mod modes;
 pub mod range;
+pub mod report;
 pub mod wing;
 
 use std::path::Path;
@@ -34,6 +35,7 @@ pub use error::{SpecError, SpecErrors};
 pub use flight::{FlightSpec, FlutterSettingsSpec, MorphSpec};
 pub use modes::{DampingSpec, ModeShapes, ModesSpec};
 pub use range::RangeSpec;
+pub use report::{DampingChoice, F06States, FrequencyChoice, ReportSpec};
 pub use source::MAX_SPEC_BYTES;
 pub use wing::{
     BoxBeamSpec, MassFractionsSpec, TelescopicWingSpec, TypicalSectionSpec, UniformWingSpec,
@@ -71,6 +73,9 @@ pub struct Spec {
     /// The CFD study of the morph (paper section 5); absent for analytical pipelines.
     #[serde(default)]
     pub cfd: Option<CfdSpec>,
+    /// How results are shown (damping and frequency units, the F06 states).
+    #[serde(default)]
+    pub report: ReportSpec,
 }
 
 impl Spec {

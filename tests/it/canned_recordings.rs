@@ -5,6 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use pipeline::physics::morph::Phase;
+use pipeline::results::{FlutterTimeRow, SlopeRow, SummaryRow, VgRow};
+
 use crate::util::{BIN, repo};
 
 /// Numeric CSV cells as f64 (non-numeric cells, e.g. `morph`, kept as text).
@@ -197,4 +200,88 @@ fn a_recording_of_another_case_is_refused() {
         !work.exists(),
         "no stage ran, so no work directory was made"
     );
+}
+
+/// The last row's total force (x, y, z) of a v1912 `force.dat` (tab-separated, `(total)
+/// (pressure) (viscous)` vectors).
+fn last_total_force(path: &Path) -> [f64; 3] {
+    let text = std::fs::read_to_string(path).unwrap();
+    let line = text.lines().rfind(|l| !l.starts_with('#')).unwrap();
+    let open = line.find('(').unwrap();
+    let close = line[open..].find(')').unwrap() + open;
+    let v: Vec<f64> = line[open + 1..close]
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    [v[0], v[1], v[2]]
+}
+
+#[test]
+fn a_cfd_run_writes_the_full_outputs_from_the_steady_state_on() {
+    let Some((_work, results)) = replay("span_extension_smoke") else {
+        return;
+    };
+    // A state per evaluation time: t = 0 from the steady initialisation, then every 5 ms of
+    // the 20 ms morph and the 20 ms settle (pipelines/span_extension_smoke.yaml).
+    let summary: Vec<SummaryRow> = pipeline::results::read_rows(&results).unwrap();
+    let states = pipeline::results::summary::one_per_state(&summary);
+    let times: Vec<f64> = states.iter().map(|s| s.time_s.unwrap()).collect();
+    let want: Vec<f64> = (0..=8).map(|k| f64::from(k) * 0.005).collect();
+    assert_eq!(times.len(), want.len(), "{times:?}");
+    for (t, w) in times.iter().zip(&want) {
+        assert!((t - w).abs() < 1e-12, "{times:?}");
+    }
+    assert_eq!(states[0].phase, Some(Phase::Initial));
+    assert_eq!(states[4].phase, Some(Phase::Morph));
+    assert_eq!(states[5].phase, Some(Phase::Settle));
+    // The initial state's C_L is the steady solver's last total force over q·S0·c̄, the
+    // section at α = 4° giving the slope C_L/α.
+    let rec = repo().join("openfoam_cases/span_extension_smoke");
+    let f = last_total_force(&rec.join("steady/postProcessing/forces/0/force.dat"));
+    let (q, area) = (0.5 * 1.225 * 20.0 * 20.0, 1.5 * 0.6);
+    let cl0 = f[2] / (q * area);
+    let slopes: Vec<SlopeRow> = pipeline::results::read_rows(&results).unwrap();
+    assert_eq!(slopes[0].phase, Phase::Initial);
+    assert!(
+        (slopes[0].cl - cl0).abs() < 1e-12 * cl0.abs(),
+        "{} vs {cl0}",
+        slopes[0].cl
+    );
+    let a0 = cl0 / 4f64.to_radians();
+    assert!((slopes[0].slope_per_rad - a0).abs() < 1e-12 * a0);
+    // The flutter speed of each state agrees with flutter_vs_time.csv's CFD column.
+    let fvt: Vec<FlutterTimeRow> = pipeline::results::read_rows(&results).unwrap();
+    assert_eq!(fvt.len(), states.len());
+    for (s, r) in states.iter().zip(&fvt) {
+        assert_eq!(
+            s.flutter_speed_m_s, r.flutter_speed_cfd_m_s,
+            "t = {}",
+            r.time_s
+        );
+    }
+    // vg.csv has every state's curves, with its time; summary.json the states and the Mach
+    // warning (the flutter speeds, ~160 m/s, are Mach ~0.47 with an incompressible slope).
+    let vg: Vec<VgRow> = pipeline::results::read_rows(&results).unwrap();
+    for t in &want {
+        assert!(
+            vg.iter().any(|r| r.time_s == Some(*t)),
+            "no V-g rows at t = {t}"
+        );
+    }
+    let json: pipeline::results::Summary =
+        pipeline::results::read_json(&results.join("summary.json")).unwrap();
+    assert_eq!(json.variants[0].states.len(), states.len());
+    assert!(
+        json.variants[0].warnings[0].contains("Mach"),
+        "{:?}",
+        json.variants[0].warnings
+    );
+    // V-g / V-f figures of the initial state, the end of the morph and the end of the settle.
+    for stem in ["t00000ms", "t00020ms", "t00040ms"] {
+        let png = results.join(format!("vg_quasi_steady_{stem}.png"));
+        assert!(png.is_file(), "{} missing", png.display());
+    }
+    let html = std::fs::read_to_string(results.join("report.html")).unwrap();
+    assert!(html.contains("Warning: variant `quasi_steady`"));
+    assert!(html.contains("t = 0 s (steady initial state)"));
 }

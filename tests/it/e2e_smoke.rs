@@ -996,6 +996,12 @@ fn canned_backend_replays_a_real_run_exactly() {
         &reference_work.join("case/unsteady/postProcessing"),
         &rec.join("postProcessing"),
     );
+    // The steady initialisation's forces give the state at t = 0.
+    std::fs::create_dir_all(rec.join("steady")).unwrap();
+    copy_dir(
+        &reference_work.join("case/steady/postProcessing"),
+        &rec.join("steady/postProcessing"),
+    );
     let m = manifest(reference_work);
     let provenance = serde_json::json!({
         "openfoam_version": m["stages"]["morph"]["inputs"]["version:openfoam"]["value"],

@@ -292,6 +292,7 @@ fn openfoam_source_reads_the_case_directory() {
     let case = crate::util::repo().join("openfoam_cases/fixtures/org-v8");
     let read = forces::OpenFoamCase {
         case_dir: case.clone(),
+        steady_dir: None,
     }
     .read(&ForceQuery::default())
     .unwrap();

@@ -170,6 +170,8 @@ fn state(variant: &str, p: f64, span_m: f64) -> SummaryRow {
         crossing_speed_m_s: None,
         crossing_frequency_hz: None,
         is_flutter: false,
+        time_s: None,
+        phase: None,
     }
 }
 
@@ -191,10 +193,14 @@ fn curves(variant: &str, p: f64, top_speed: f64) -> Vec<VgRow> {
                     mode,
                     speed_m_s: v,
                     damping,
+                    // ζ = −Re p/|p| and g = 2 Re p/Im p: g = −2ζ/√(1 − ζ²).
+                    damping_g: -2.0 * damping / (1.0 - damping * damping).sqrt(),
                     frequency_rad_s: std::f64::consts::TAU * frequency_hz,
                     frequency_hz,
                     k: 0.1,
                     converged: true,
+                    time_s: None,
+                    phase: None,
                 }
             })
         })
@@ -223,7 +229,7 @@ fn a_sweep_page_folds_its_summary_after_the_figures() {
         .unwrap();
     assert!(html.find("<h2 id=\"fig-3\">").unwrap() < summary_at);
     // The V-g figures show g and Hz by default; the sweep's titles name the extension.
-    assert!(html.contains("damping g = 2ζ") && html.contains("frequency f (Hz)"));
+    assert!(html.contains("damping g (&gt; 0 unstable)") && html.contains("frequency f (Hz)"));
     assert!(html.contains("qs: p = 60 %, semi-span 21.600 m"));
     // The modes are named in the legends and the summary names the flutter mode.
     let svg = std::fs::read_to_string(dir.path().join("vg_qs_p000.svg")).unwrap();

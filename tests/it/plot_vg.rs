@@ -71,7 +71,7 @@ fn flutter_and_divergence_are_annotated_with_their_values() {
         "vg_baseline",
         &[
             "airspeed V (m/s)",
-            "damping g = 2ζ",
+            "damping g (&gt; 0 unstable)",
             "frequency f (Hz)",
             "mode 2 (torsion)",
             "not converged",
@@ -248,7 +248,7 @@ fn damping_ratio_and_rad_per_s_by_setting() {
         &r,
         "vg_zeta_rad_s",
         &[
-            "damping ratio ζ (%)",
+            "damping ratio ζ % (&lt; 0 unstable)",
             "frequency ω (rad/s)",
             "ω_F = 52.15 rad/s",
             "flutter 27.0 m/s, 52.15 rad/s",

@@ -60,9 +60,18 @@ fn goland_results_name_the_flutter_mode_and_warn_about_mach() {
         &setup(&spec),
         &provenance(),
         &results,
+        pipeline::spec::F06States::First,
     )
     .unwrap();
     let rows: Vec<SummaryRow> = read_rows(dir.path()).unwrap();
+    // vg.csv carries both damping conventions: ζ = −Re p/|p| and g = 2 Re p/Im p, so
+    // g = −2ζ/√(1 − ζ²) for every oscillatory root.
+    let vg: Vec<pipeline::results::VgRow> = read_rows(dir.path()).unwrap();
+    let oscillatory = vg.iter().filter(|r| r.frequency_rad_s.abs() > 1e-9);
+    for r in oscillatory {
+        let g = -2.0 * r.damping / (1.0 - r.damping * r.damping).sqrt();
+        assert!((r.damping_g - g).abs() <= 1e-9 * (1.0 + g.abs()), "{r:?}");
+    }
     let states = one_per_state(&rows);
     assert_eq!(states.len(), 1);
     assert_eq!(states[0].critical_mode.as_deref(), Some("1T"));
@@ -106,4 +115,61 @@ fn prandtl_glauert_above_mach_0_7_is_a_spec_error() {
     assert!(err.contains("Mach 0.7"), "{err}");
     let err = goland_spec("    speed_of_sound: -1.0\n", 200.0).unwrap_err();
     assert!(err.contains("aero[0].speed_of_sound"), "{err}");
+}
+
+#[test]
+fn report_settings_choose_damping_frequency_and_f06_states() {
+    // The thin-airfoil sweep (91 states, p = 0 … 0.9) with ζ, rad/s and every state in the F06.
+    let d = crate::util::scratch("report_settings");
+    let text = std::fs::read_to_string(shipped("thin_airfoil_sweep")).unwrap();
+    let text = text.replace(
+        "extension: {from: 0.0, to: 0.90, step: 0.01}",
+        "extension: {from: 0.0, to: 0.90, step: 0.30}",
+    ) + "report: {damping: zeta, frequency: rad_s, f06: all}\n";
+    let spec = d.path().join("s.yaml");
+    std::fs::write(&spec, text).unwrap();
+    let work = d.path().join("w");
+    let o = crate::util::pipeline(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--work-dir",
+        work.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", crate::util::describe(&o));
+    let results = work.join("results");
+    let f06 = std::fs::read_to_string(results.join("flutter_summary.f06")).unwrap();
+    // 4 states (p = 0, 0.3, 0.6, 0.9) × the spec's variants, a subcase each.
+    let rows: Vec<SummaryRow> = read_rows(&results).unwrap();
+    let states = one_per_state(&rows).len();
+    assert_eq!(states % 4, 0);
+    let pages = read_flutter_summary_f06(&f06);
+    let per_state = pages.len() / states;
+    assert!(
+        per_state >= 1 && pages.len() == per_state * states,
+        "{}",
+        pages.len()
+    );
+    let svg = std::fs::read_dir(&results)
+        .unwrap()
+        .filter_map(Result::ok)
+        .find(|e| e.file_name().to_string_lossy().starts_with("vg_"))
+        .map(|e| e.path().with_extension("svg"))
+        .unwrap();
+    let svg = std::fs::read_to_string(svg).unwrap();
+    assert!(svg.contains("damping ratio ζ %"), "ζ axis");
+    assert!(svg.contains("rad/s"), "rad/s axis");
+    // A changed setting reruns the report (and the flutter stage for the F06), nothing else.
+    let text = std::fs::read_to_string(&spec)
+        .unwrap()
+        .replace("damping: zeta", "damping: g");
+    std::fs::write(&spec, text).unwrap();
+    let o = crate::util::pipeline(&[
+        "status",
+        spec.to_str().unwrap(),
+        "--work-dir",
+        work.to_str().unwrap(),
+    ]);
+    let out = crate::util::text(&o.stdout);
+    assert!(out.contains("report.damping changed"), "{out}");
 }

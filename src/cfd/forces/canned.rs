@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::coverage::RunTimes;
 use super::read::read_output;
-use super::source::{ForceSource, Origin, SourcedHistory};
+use super::source::{ForceSource, Origin, SourcedHistory, SteadyForce};
 use super::tree::{Confined, Tree};
 use super::{ForceError, ForceQuery};
 
@@ -177,8 +177,16 @@ impl ForceSource for Recording {
     fn read(&self, query: &ForceQuery) -> Result<SourcedHistory, ForceError> {
         let (provenance, provenance_file) = self.provenance()?;
         let history = read_output(self, &self.post_processing()?, query)?;
+        // `steady/postProcessing/`: the steady initialisation, when it was recorded.
+        let steady_pp = self.root().join("steady").join("postProcessing");
+        let steady = if self.tree.is_dir(&steady_pp)? {
+            SteadyForce::last_of(&read_output(self, &steady_pp, &SteadyForce::query(query))?)?
+        } else {
+            None
+        };
         Ok(SourcedHistory {
             history,
+            steady,
             origin: Origin::Canned {
                 recording: self.root().to_path_buf(),
                 provenance_file,

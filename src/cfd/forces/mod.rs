@@ -36,7 +36,7 @@ pub use coverage::{PhaseSpan, RunTimes, check_coverage};
 pub use error::ForceError;
 pub use parse::{Dialect, Request};
 pub use read::{read_case, read_run};
-pub use source::{ForceSource, OpenFoamCase, Origin, SourcedHistory};
+pub use source::{ForceSource, OpenFoamCase, Origin, SourcedHistory, SteadyForce};
 pub use stitch::{History, Segment};
 
 /// Something the reader accepted but the user should know (a truncated last line, a segment

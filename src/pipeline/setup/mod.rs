@@ -45,6 +45,8 @@ pub struct Setup {
     pub flutter: FlutterSetup,
     /// The CFD study, for a spec with a `cfd` section.
     pub cfd: Option<CfdSetup>,
+    /// How the results are shown.
+    pub report: crate::spec::ReportSpec,
 }
 
 impl Setup {
@@ -83,6 +85,7 @@ impl Setup {
                 .cfd
                 .as_ref()
                 .map(|c| CfdSetup::resolve(c, &spec.name, spec_dir, backend)),
+            report: spec.report,
         })
     }
 }

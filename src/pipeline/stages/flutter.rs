@@ -9,7 +9,7 @@ use crate::cfd::slopes::SlopeConfig;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::pipeline::analysis::{self, CfdFlow};
 use crate::pipeline::setup::FlutterSetup;
-use crate::results::{FlutterTimeRow, SlopeRow};
+use crate::results::SlopeRow;
 
 use super::provenance::provenance;
 use super::{Env, failed, inputs_under};
@@ -62,7 +62,12 @@ impl Stage for Analytical<'_> {
         &[]
     }
     fn inputs(&self) -> Value {
-        inputs_under("flutter", &self.env.setup.flutter)
+        let s = self.env.setup;
+        let mut v = inputs_under("flutter", &s.flutter);
+        if let Value::Object(m) = &mut v {
+            m.insert("report".into(), serde_json::json!({ "f06": s.report.f06 }));
+        }
+        v
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let setup = self.env.setup;
@@ -78,6 +83,7 @@ impl Stage for Analytical<'_> {
             &setup.flutter,
             &provenance(&self.env, ctx),
             &results,
+            setup.report.f06,
         )
         .map_err(failed)?;
         let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));
@@ -105,6 +111,12 @@ impl Stage for Analytical<'_> {
 struct CoupledInputs<'a> {
     flutter: &'a FlutterSetup,
     cfd: CfdSide<'a>,
+    report: ReportSide,
+}
+
+#[derive(Serialize)]
+struct ReportSide {
+    f06: crate::spec::F06States,
 }
 
 #[derive(Serialize)]
@@ -128,11 +140,15 @@ impl Stage for Coupled<'_> {
             cfd: CfdSide {
                 slopes: &cfd.slopes,
             },
+            report: ReportSide {
+                f06: self.env.setup.report.f06,
+            },
         };
         serde_json::to_value(&i).unwrap_or(Value::Null)
     }
-    fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let cfd = self.env.cfd()?;
+        let setup = self.env.setup;
         let dir = self.env.results_dir();
         let slopes: Vec<SlopeRow> = crate::results::read_rows(&dir).map_err(failed)?;
         let s = &cfd.slopes;
@@ -143,10 +159,31 @@ impl Stage for Coupled<'_> {
             mean_chord: s.mean_chord,
         };
         let t0 = std::time::Instant::now();
-        let rows: Vec<FlutterTimeRow> =
-            analysis::flutter_vs_time(&self.env.setup.flutter, flow, &slopes).map_err(failed)?;
+        let coupled = analysis::flutter_vs_time(&setup.flutter, flow, &slopes).map_err(failed)?;
         let solve_seconds = t0.elapsed().as_secs_f64();
-        let path = crate::results::write_rows(&dir, &rows).map_err(failed)?;
+        for w in coupled.variants.iter().flat_map(|v| &v.warnings) {
+            eprintln!("flutter: warning: {w}");
+        }
+        let rows = &coupled.rows;
+        let path = crate::results::write_rows(&dir, rows).map_err(failed)?;
+        // The CFD-slope states as an analytical run writes its states: flutter_summary.csv,
+        // vg.csv, summary.json and the F06 pages, each state with its time and phase.
+        let inputs = CoupledInputs {
+            flutter: &setup.flutter,
+            cfd: CfdSide { slopes: s },
+            report: ReportSide {
+                f06: setup.report.f06,
+            },
+        };
+        let written = analysis::write(
+            &dir,
+            &setup.name,
+            &inputs,
+            &provenance(&self.env, ctx),
+            &coupled.variants,
+            setup.report.f06,
+        )
+        .map_err(failed)?;
         let first_t = rows.first().map(|r| r.time_s);
         let first = rows.iter().filter(|r| Some(r.time_s) == first_t);
         let out = FlutterOutput {
@@ -156,6 +193,12 @@ impl Stage for Coupled<'_> {
                 .map(|r| Baseline::new(&r.variant, r.flutter_speed_cfd_m_s))
                 .collect(),
         };
-        Ok(Outputs::of(&out)?.with_files([path]))
+        Ok(Outputs::of(&out)?.with_files([
+            path,
+            written.summary_csv,
+            written.vg_csv,
+            written.summary_json,
+            written.f06,
+        ]))
     }
 }

@@ -8,10 +8,10 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::cfd::forces::RunTimes;
 use crate::cfd::forces::canned::Recording;
 use crate::cfd::forces::source::{ForceSource, OpenFoamCase, Origin};
 use crate::cfd::forces::stub::{Stub, StubConfig};
+use crate::cfd::forces::{RunTimes, SteadyForce};
 use crate::cfd::slopes;
 use crate::engine::fingerprint::{canonical_json, sha256_hex, sha256_hex_of};
 use crate::engine::{Outputs, Stage, StageContext, StageError};
@@ -61,7 +61,10 @@ pub struct ForcesOutput {
     pub rows: usize,
     /// Files (segments) stitched.
     pub segments: usize,
-    /// First and last time, s.
+    /// The steady state at t = 0 (the steady solver's last iteration), when the source has it.
+    #[serde(default)]
+    pub initial: Option<SteadyForce>,
+    /// First and last time of the unsteady history, s.
     pub first_time: Option<f64>,
     pub last_time: Option<f64>,
     /// What was accepted with a caveat.
@@ -76,6 +79,7 @@ impl Forces<'_> {
         Ok(match cfd.backend {
             AeroBackend::Openfoam => Box::new(OpenFoamCase {
                 case_dir: self.env.case()?.layout.unsteady.clone(),
+                steady_dir: Some(self.env.case()?.layout.steady.clone()),
             }),
             AeroBackend::Canned => Box::new(Recording::new(&cfd.recording.dir)),
             AeroBackend::Stub => Box::new(Stub {
@@ -145,15 +149,24 @@ impl Stage for Forces<'_> {
             );
         }
         let history = &sourced.history;
-        let warnings: Vec<String> = history.warnings.iter().map(|w| w.to_string()).collect();
+        let mut warnings: Vec<String> = history.warnings.iter().map(|w| w.to_string()).collect();
+        let mut rows: Vec<ForceRow> = Vec::with_capacity(history.len() + 1);
+        match &sourced.steady {
+            Some(steady) => rows.push(slopes::initial_row(steady, &cfd.slopes).map_err(failed)?),
+            None => warnings.push(
+                "the source has no steady force history (steady/postProcessing/): no initial state at t = 0"
+                    .into(),
+            ),
+        }
         for w in &warnings {
             eprintln!("forces: warning: {w}");
         }
-        let rows: Vec<ForceRow> = slopes::force_rows(history, &cfd.slopes).map_err(failed)?;
+        rows.extend(slopes::force_rows(history, &cfd.slopes).map_err(failed)?);
         let path = crate::results::write_rows(&self.env.results_dir(), &rows).map_err(failed)?;
         let out = ForcesOutput {
             rows: history.len(),
             segments: history.segments.len(),
+            initial: sourced.steady,
             first_time: history.time.first().copied(),
             last_time: history.time.last().copied(),
             warnings,

@@ -22,6 +22,8 @@ pub struct Report<'a> {
 struct Inputs<'a> {
     name: &'a str,
     description: Option<&'a str>,
+    damping: crate::spec::DampingChoice,
+    frequency: crate::spec::FrequencyChoice,
 }
 
 /// What `report` produced.
@@ -64,8 +66,18 @@ impl<'a> Report<'a> {
             Some((AeroBackend::Stub, _)) => "stub (synthetic lift)".into(),
             _ => "CFD".into(),
         };
+        use crate::report::figures::{DampingAxis, FrequencyUnit};
+        use crate::spec::{DampingChoice, FrequencyChoice};
         RunInfo {
             description: setup.description.as_deref(),
+            damping: match setup.report.damping {
+                DampingChoice::G => DampingAxis::G,
+                DampingChoice::Zeta => DampingAxis::Zeta,
+            },
+            frequency: match setup.report.frequency {
+                FrequencyChoice::Hz => FrequencyUnit::Hz,
+                FrequencyChoice::RadS => FrequencyUnit::RadPerS,
+            },
             slope_source,
             mode_names: mode_names(setup),
             provenance: provenance(&self.env, ctx).lines(),
@@ -93,17 +105,32 @@ impl Stage for Report<'_> {
             &Inputs {
                 name: &s.name,
                 description: s.description.as_deref(),
+                damping: s.report.damping,
+                frequency: s.report.frequency,
             },
         )
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let dir = self.env.results_dir();
-        let info = self.info(ctx);
+        let mut info = self.info(ctx);
+        let summary: crate::results::Summary =
+            crate::results::read_json(&dir.join(crate::results::Summary::<()>::FILE))
+                .map_err(failed)?;
+        info.warnings = summary
+            .variants
+            .into_iter()
+            .flat_map(|v| v.warnings)
+            .collect();
         let page = if self.cfd {
             let cfd = self.env.cfd()?;
             let forces: Vec<ForceRow> = read_csv(&dir.join("forces.csv"))?;
             let flutter: Vec<FlutterTimeRow> = read_csv(&dir.join("flutter_vs_time.csv"))?;
-            pages::cfd::write(&dir, &info, cfd.inputs.morph.duration, &forces, &flutter)
+            let rows: Vec<SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
+            let summary = crate::results::summary::one_per_state(&rows);
+            let vg: Vec<VgRow> = read_csv(&dir.join("vg.csv"))?;
+            let states = (summary.as_slice(), vg.as_slice());
+            let morph_end = cfd.inputs.morph.duration;
+            pages::cfd::write(&dir, &info, morph_end, &forces, &flutter, states)
         } else {
             let rows: Vec<SummaryRow> = read_csv(&dir.join("flutter_summary.csv"))?;
             // One row per state (the file has a row per crossing).

@@ -1,5 +1,5 @@
 //! How quantities are shown: speeds and frequencies in SI units or non-dimensional (a typical
-//! section), frequencies in Hz or rad/s, damping as NASTRAN's g = 2ζ or as the ratio ζ.
+//! section), frequencies in Hz or rad/s, damping as NASTRAN's g = 2 Re p/Im p or as the ratio ζ.
 //! Figures and report pages take these settings from their caller and format every value and
 //! label through them.
 
@@ -33,34 +33,53 @@ pub enum FrequencyUnit {
 /// How damping is shown (the data are always the ratio ζ = −Re(p)/|p|).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub enum DampingAxis {
-    /// NASTRAN's structural damping g = 2ζ (negative: unstable).
+    /// NASTRAN's damping g = 2 Re(p)/Im(p) = −2ζ/√(1 − ζ²) (positive: unstable; ≈ −2ζ for
+    /// light damping), as in a SOL 145 flutter summary and `vg.csv`'s `damping_g`.
     #[default]
     G,
-    /// The damping ratio ζ in percent.
+    /// The damping ratio ζ in percent (negative: unstable).
     Zeta,
 }
 
 impl DampingAxis {
-    /// The shown value of damping ratio `zeta`: g = 2ζ, or 100ζ %.
+    /// The shown value of damping ratio `zeta` of an oscillatory root: g = −2ζ/√(1 − ζ²),
+    /// or 100ζ %.
     pub fn value(self, zeta: f64) -> f64 {
         match self {
-            DampingAxis::G => 2.0 * zeta,
+            // g = 2 Re p/Im p with Re p = −ζ|p| and Im p = |p|√(1 − ζ²).
+            DampingAxis::G => -2.0 * zeta / (1.0 - zeta * zeta).max(0.0).sqrt(),
             DampingAxis::Zeta => 100.0 * zeta,
+        }
+    }
+
+    /// The largest |damping| the axis shows: |g| = 2 (ζ ≈ 0.71), |ζ| = 100 %.
+    pub fn limit(self) -> f64 {
+        match self {
+            DampingAxis::G => 2.0,
+            DampingAxis::Zeta => 100.0,
+        }
+    }
+
+    /// The sign of the shown damping of an unstable root: +1 for g, −1 for ζ.
+    pub fn unstable_sign(self) -> f64 {
+        match self {
+            DampingAxis::G => 1.0,
+            DampingAxis::Zeta => -1.0,
         }
     }
 
     /// The axis description.
     pub fn axis(self) -> &'static str {
         match self {
-            DampingAxis::G => "damping g = 2ζ",
-            DampingAxis::Zeta => "damping ratio ζ (%)",
+            DampingAxis::G => "damping g (> 0 unstable)",
+            DampingAxis::Zeta => "damping ratio ζ % (< 0 unstable)",
         }
     }
 
-    /// The quantity in a sentence ("damping g = 2ζ", "damping ratio ζ").
+    /// The quantity in a sentence ("damping g", "damping ratio ζ").
     pub fn name(self) -> &'static str {
         match self {
-            DampingAxis::G => "damping g = 2ζ",
+            DampingAxis::G => "damping g = 2 Re p/Im p",
             DampingAxis::Zeta => "damping ratio ζ",
         }
     }
@@ -251,7 +270,8 @@ mod tests {
 
     #[test]
     fn damping_as_g_or_zeta() {
-        assert_eq!(DampingAxis::G.value(-0.03), -0.06);
+        // g = −2ζ/√(1 − ζ²): 0.06/√0.9991.
+        assert!((DampingAxis::G.value(-0.03) - 0.06 / 0.9991f64.sqrt()).abs() < 1e-15);
         assert_eq!(DampingAxis::Zeta.value(-0.03), -3.0);
         assert_eq!(DampingAxis::default(), DampingAxis::G);
     }

@@ -32,7 +32,15 @@ fn mode_label(names: &[String], m: usize) -> String {
 /// units its semi-span (a typical section has none).
 fn state_title(s: &SummaryRow, units: Units, sweep: bool) -> String {
     let mut parts = vec![s.variant.clone()];
-    if sweep {
+    if let Some(t) = s.time_s {
+        let phase = match s.phase {
+            Some(crate::physics::morph::Phase::Initial) => " (steady initial state)",
+            Some(crate::physics::morph::Phase::Morph) => " (morph)",
+            Some(crate::physics::morph::Phase::Settle) => " (settle)",
+            None => "",
+        };
+        parts.push(format!("t = {t} s{phase}"));
+    } else if sweep {
         parts.push(format!("p = {:.0} %", 100.0 * s.p));
     }
     if !units.is_nondimensional() {
@@ -194,10 +202,19 @@ fn vg_states(summary: &[SummaryRow]) -> Vec<&SummaryRow> {
     picked
 }
 
+/// The `vg.csv` rows of the state of summary row `s` (same variant, extension and time).
+pub fn state_vg<'v>(vg: &'v [VgRow], s: &SummaryRow) -> Vec<&'v VgRow> {
+    vg.iter()
+        .filter(|r| r.variant == s.variant && r.p == s.p && r.time_s == s.time_s)
+        .collect()
+}
+
 /// The caption of a V-g figure in the run's style.
-fn vg_caption(style: VgStyle) -> String {
+pub fn vg_caption(style: VgStyle) -> String {
     let damping = match style.damping {
-        DampingAxis::G => "structural damping g = 2ζ (NASTRAN convention)",
+        DampingAxis::G => {
+            "damping g = 2 Re(p)/Im(p) (NASTRAN's convention: positive is unstable; the axis stops at |g| = 2)"
+        }
         DampingAxis::Zeta => "damping ratio ζ",
     };
     format!(
@@ -237,10 +254,7 @@ pub fn write(
         ));
     }
     for s in vg_states(summary) {
-        let rows: Vec<&VgRow> = vg
-            .iter()
-            .filter(|r| r.variant == s.variant && r.p == s.p)
-            .collect();
+        let rows = state_vg(vg, s);
         let stem = format!("vg_{}_p{:03.0}", s.variant, 100.0 * s.p);
         let plot = vg_figure(s, &rows, &run.mode_names, style, sweep);
         let fig = figures::render_to(&plot, dir, &stem)?;
@@ -285,6 +299,8 @@ mod tests {
             crossing_speed_m_s: None,
             crossing_frequency_hz: None,
             is_flutter: false,
+            time_s: None,
+            phase: None,
         }
     }
 
@@ -301,10 +317,13 @@ mod tests {
                     mode,
                     speed_m_s: 2.0 * i as f64,
                     damping: 0.01 * (mode as f64 + 1.0) * (20.0 - i as f64),
+                    damping_g: -0.02 * (mode as f64 + 1.0) * (20.0 - i as f64),
                     frequency_rad_s: 5.0 * (mode as f64 + 1.0),
                     frequency_hz: 5.0 * (mode as f64 + 1.0) / std::f64::consts::TAU,
                     k: 0.1,
                     converged: true,
+                    time_s: None,
+                    phase: None,
                 })
             })
             .collect()

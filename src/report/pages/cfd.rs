@@ -1,15 +1,17 @@
 //! The report of a CFD run: lift on the morphing wing (the paper's Fig 6) from the rows of
-//! `forces.csv`, flutter speed against time (Fig 7) from `flutter_vs_time.csv`, then a table of
-//! the start and end of each phase.
+//! `forces.csv`, flutter speed against time (Fig 7) from `flutter_vs_time.csv`, the V-g / V-f
+//! curves of the first state, the end of the morph and the end of the settle (from
+//! `flutter_summary.csv` and `vg.csv`), then a table of the start and end of each phase.
 
 use std::path::{Path, PathBuf};
 
-use super::{RunInfo, cell, headers};
+use super::{RunInfo, analytical, cell, headers};
 use crate::physics::morph::Phase;
 use crate::report::ReportError;
 use crate::report::figures::{self, FlutterTimePlot, LiftPlot, Series};
 use crate::report::html::{self, ReportFigure, ReportPage, Table};
-use crate::results::{CsvFile, FlutterTimeRow, ForceRow};
+use crate::results::summary::variants as summary_variants;
+use crate::results::{CsvFile, FlutterTimeRow, ForceRow, SummaryRow, VgRow};
 
 /// Fig 6: the raw lift against semi-span during the morph and against time after it.
 pub fn lift_figure(name: &str, forces: &[ForceRow]) -> LiftPlot {
@@ -95,6 +97,8 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
             ]
         })
     };
+    let initial = flutter.iter().find(|r| r.phase == Phase::Initial);
+    let start_of_morph = flutter.iter().find(|r| r.phase == Phase::Morph);
     let end_of_morph = flutter.iter().rfind(|r| r.phase == Phase::Morph);
     Table {
         caption: Some("Flutter during and after the morph".into()),
@@ -108,7 +112,8 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
             "V_F thin airfoil m/s",
         ]),
         rows: [
-            pick(flutter.first(), "start of the morph"),
+            pick(initial, "steady initial state"),
+            pick(start_of_morph, "first evaluation of the morph"),
             pick(end_of_morph, "end of the morph"),
             pick(flutter.last(), "end of the settle"),
         ]
@@ -119,38 +124,98 @@ pub fn phase_table(flutter: &[FlutterTimeRow]) -> Table {
     }
 }
 
-/// Render Fig 6, Fig 7 and `report.html` into `dir` (next to the result files); returns the
-/// page's path. `morph_end_s` is the end of the morph, s.
+/// The states of a CFD run shown as V-g / V-f figures, per variant: the first (the steady
+/// initial state, or the first evaluation of the morph), the end of the morph and the end of
+/// the settle.
+pub fn vg_states(summary: &[SummaryRow]) -> Vec<&SummaryRow> {
+    let mut picked: Vec<&SummaryRow> = Vec::new();
+    for v in summary_variants(summary) {
+        let states: Vec<&SummaryRow> = summary.iter().filter(|r| r.variant == v).collect();
+        let end_of_morph = states
+            .iter()
+            .rfind(|r| r.phase == Some(Phase::Morph))
+            .copied();
+        for s in [
+            states.first().copied(),
+            end_of_morph,
+            states.last().copied(),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            if !picked.iter().any(|p| std::ptr::eq(*p, s)) {
+                picked.push(s);
+            }
+        }
+    }
+    picked
+}
+
+// The V-g / V-f figures of the picked states.
+fn vg_figures(
+    dir: &Path,
+    run: &RunInfo<'_>,
+    states: (&[SummaryRow], &[VgRow]),
+) -> Result<Vec<ReportFigure>, ReportError> {
+    let (summary, vg) = states;
+    let style = run.vg_style();
+    let mut figures = Vec::new();
+    for s in vg_states(summary) {
+        let rows = analytical::state_vg(vg, s);
+        let ms = s.time_s.map_or(0.0, |t| (t * 1000.0).round());
+        let stem = format!("vg_{}_t{ms:05.0}ms", s.variant);
+        let plot = analytical::vg_figure(s, &rows, &run.mode_names, style, true);
+        let fig = figures::render_to(&plot, dir, &stem)?;
+        figures.push(ReportFigure::from_rendered(
+            format!(
+                "V-g and V-f with the {} slope: {}",
+                run.slope_source, plot.title
+            ),
+            analytical::vg_caption(style),
+            &fig,
+            &stem,
+        ));
+    }
+    Ok(figures)
+}
+
+/// Render Fig 6, Fig 7, the V-g / V-f figures of the first state, the end of the morph and
+/// the end of the settle, and `report.html` into `dir` (next to the result files); returns
+/// the page's path. `morph_end_s` is the end of the morph, s; `states` the one-per-state
+/// rows of `flutter_summary.csv` and the rows of `vg.csv`.
 pub fn write(
     dir: &Path,
     run: &RunInfo<'_>,
     morph_end_s: f64,
     forces: &[ForceRow],
     flutter: &[FlutterTimeRow],
+    states: (&[SummaryRow], &[VgRow]),
 ) -> Result<PathBuf, ReportError> {
     let lift = figures::render_to(&lift_figure(run.name, forces), dir, "lift")?;
     let fvt = flutter_time_figure(run.name, &run.slope_source, morph_end_s, flutter);
     let fvt = figures::render_to(&fvt, dir, "flutter_vs_time")?;
+    let mut figures = vec![
+        ReportFigure::from_rendered(
+            "Lift on the morphing wing",
+            "Total lift against semi-span during the morph and against time after it (raw force history).",
+            &lift,
+            "lift",
+        ),
+        ReportFigure::from_rendered(
+            "Flutter speed against time",
+            "p-k flutter speed with the lift-curve slope from CFD and with thin-airfoil theory; \
+                 the shaded band is the morph (structure and aerodynamics vary), after it only the aerodynamics do.",
+            &fvt,
+            "flutter_vs_time",
+        ),
+    ];
+    figures.extend(vg_figures(dir, run, states)?);
     let page = ReportPage {
         title: format!("{}: flutter of the morphing wing", run.name),
         notes: run.notes(),
         provenance: run.provenance.clone(),
         tables: vec![phase_table(flutter)],
-        figures: vec![
-            ReportFigure::from_rendered(
-                "Lift on the morphing wing",
-                "Total lift against semi-span during the morph and against time after it (raw force history).",
-                &lift,
-                "lift",
-            ),
-            ReportFigure::from_rendered(
-                "Flutter speed against time",
-                "p-k flutter speed with the lift-curve slope from CFD and with thin-airfoil theory; \
-                 the shaded band is the morph (structure and aerodynamics vary), after it only the aerodynamics do.",
-                &fvt,
-                "flutter_vs_time",
-            ),
-        ],
+        figures,
     };
     html::write_page(dir, &page)
 }
@@ -180,7 +245,8 @@ mod tests {
     #[test]
     fn table_shows_the_start_and_end_of_each_phase() {
         let rows = [
-            row(0.0, Phase::Morph),
+            row(0.0, Phase::Initial),
+            row(0.05, Phase::Morph),
             row(0.4, Phase::Morph),
             row(0.8, Phase::Morph),
             row(1.5, Phase::Settle),
@@ -195,12 +261,13 @@ mod tests {
         assert_eq!(
             firsts,
             [
-                ("start of the morph", "0.000"),
+                ("steady initial state", "0.000"),
+                ("first evaluation of the morph", "0.050"),
                 ("end of the morph", "0.800"),
                 ("end of the settle", "3.000")
             ]
         );
-        assert_eq!(t.rows[2][5], "27.000");
-        assert_eq!(t.rows[2][6], "–");
+        assert_eq!(t.rows[3][5], "27.000");
+        assert_eq!(t.rows[3][6], "–");
     }
 }

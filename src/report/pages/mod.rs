@@ -25,7 +25,7 @@ pub struct RunInfo<'a> {
     /// SI or non-dimensional speeds and frequencies (a typical section has no span and its
     /// speeds are V/(bω_θ)).
     pub units: Units,
-    /// Damping in the V-g figures: g = 2ζ (default) or ζ.
+    /// Damping in the V-g figures: NASTRAN's g = 2 Re p/Im p (default) or ζ.
     pub damping: DampingAxis,
     /// Frequencies in figures and tables: Hz (default) or rad/s.
     pub frequency: FrequencyUnit,
@@ -35,6 +35,9 @@ pub struct RunInfo<'a> {
     /// What the lift-curve slope of a CFD run was measured from, in legends: "CFD" (an
     /// OpenFOAM run), "recording <name>" (a replayed run) or "stub (synthetic lift)".
     pub slope_source: String,
+    /// Warnings about the validity of the results (from `summary.json`), shown under the
+    /// title.
+    pub warnings: Vec<String>,
 }
 
 impl<'a> RunInfo<'a> {
@@ -49,12 +52,18 @@ impl<'a> RunInfo<'a> {
             frequency: FrequencyUnit::Hz,
             mode_names: Vec::new(),
             slope_source: "CFD".into(),
+            warnings: Vec::new(),
         }
     }
 
     /// The notes under the page title.
     fn notes(&self) -> Vec<String> {
-        self.description.iter().map(|d| d.to_string()).collect()
+        let warnings = self.warnings.iter().map(|w| format!("Warning: {w}"));
+        self.description
+            .iter()
+            .map(|d| d.to_string())
+            .chain(warnings)
+            .collect()
     }
 
     /// The style of the V-g figures.

@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::read::read_output;
-use super::source::{ForceSource, Origin, SourcedHistory};
+use super::source::{ForceSource, Origin, SourcedHistory, SteadyForce};
 use super::tree::Memory;
 use super::{ForceError, ForceQuery};
 use crate::physics::morph::MorphSchedule;
@@ -196,8 +196,16 @@ impl ForceSource for Stub {
         for (rel, text) in render(&self.schedule, &self.config)?.files {
             tree.insert(rel, text.into_bytes());
         }
+        // The steady state at t = 0 (the quasi-steady lift of the initial span).
+        let c0 = model::quasi_steady_cl(&self.schedule, &self.config, 0.0);
+        let [fp, fv, ..] = model::row_parts(&self.schedule, &self.config, 0.0, c0);
+        let steady = Some(SteadyForce {
+            force: [fp[0] + fv[0], fp[1] + fv[1], fp[2] + fv[2]],
+            iteration: 0.0,
+        });
         Ok(SourcedHistory {
             history: read_output(&tree, Path::new("postProcessing"), query)?,
+            steady,
             origin: Origin::Stub {
                 config: self.config.clone(),
                 schedule: self.schedule,

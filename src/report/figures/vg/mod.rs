@@ -3,7 +3,7 @@
 //!
 //! - every mode has its own colour (Okabe-Ito) and marker shape, markers every few points, so
 //!   that twelve modes stay apart in grey-scale print;
-//! - damping is g = 2ζ or ζ ([`DampingAxis`]); its axis covers the oscillatory roots only;
+//! - damping is NASTRAN's g = 2 Re p/Im p (positive: unstable) or ζ ([`DampingAxis`]); its axis covers the oscillatory roots only;
 //! - overdamped (real) roots are drawn in a strip of their own under the damping panel, as open
 //!   markers on a "decaying" and a "growing" lane, instead of at ζ = ±1 ([`VgPoint::is_real_root`]);
 //! - the frequency axis is zoomed to the modes that matter ([`zoom`]); the modes above it are
@@ -100,7 +100,7 @@ pub struct Crossing {
 /// How a [`VgPlot`] shows its values.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct VgStyle {
-    /// Damping as g = 2ζ (default) or ζ.
+    /// Damping as NASTRAN's g = 2 Re p/Im p (default) or ζ.
     pub damping: DampingAxis,
     /// Frequencies in Hz (default) or rad/s (SI units only).
     pub frequency: FrequencyUnit,
@@ -183,16 +183,18 @@ impl VgPlot {
         .unwrap_or(0.0..1.0)
     }
 
-    /// Damping axis: the oscillatory roots only, with zero; when some damping is negative,
-    /// the stable side reaches at most [`STABLE_SIDE`] times as far as the unstable one (a
+    /// Damping axis: the oscillatory roots only, with zero; when some root is unstable, the
+    /// stable side reaches at most [`STABLE_SIDE`] times as far as the unstable one (a
     /// heavily damped mode would crush the crossings into the zero line; its curve leaves
-    /// the top of the panel instead).
-    fn damping_range(shown: &[Vec<Shown>]) -> Range<f64> {
+    /// the panel instead). `axis` says which sign is unstable.
+    fn damping_range(shown: &[Vec<Shown>], axis: DampingAxis) -> Range<f64> {
+        // Work in "stability" s = −sign·d (positive: stable), then map back.
+        let sign = axis.unstable_sign();
         let osc: Vec<f64> = shown
             .iter()
             .flatten()
             .filter(|p| !p.real)
-            .map(|p| p.damping)
+            .map(|p| -sign * p.damping)
             .collect();
         let lowest = osc.iter().copied().fold(0.0, f64::min);
         let cap = if lowest < 0.0 {
@@ -200,7 +202,12 @@ impl VgPlot {
         } else {
             f64::INFINITY
         };
-        let capped = osc.into_iter().map(|d| d.min(cap));
+        // g = −2ζ/√(1 − ζ²) grows without bound as a root nears the real axis: beyond |g| = 2
+        // (ζ ≈ 0.71) the curve leaves the panel.
+        let limit = axis.limit();
+        let capped = osc
+            .into_iter()
+            .map(|d| (-sign * d.min(cap)).clamp(-limit, limit));
         padded_range(capped, 0.06, Some(0.0)).unwrap_or(-1.0..1.0)
     }
 
@@ -311,7 +318,7 @@ impl Figure for VgPlot {
         let (upper, rest) = body.split_vertically(panel_h);
         let (strip, lower) = rest.split_vertically(strip_h);
 
-        let yr = Self::damping_range(&shown);
+        let yr = Self::damping_range(&shown, self.style.damping);
         let caption = "(a) damping";
         let mut chart = build(&upper, caption, xr.clone(), yr.clone()).map_err(e)?;
         panels::damping(self, &mut chart, &shown).map_err(e)?;
@@ -364,19 +371,21 @@ mod tests {
             divergence_speed: None,
             style: VgStyle::default(),
         };
-        // g = 2ζ of the two oscillatory points, ±0.1, padded by 6 %; the real root (g = 2) is
-        // not on the axis.
-        let r = VgPlot::damping_range(&plot.shown());
+        // g = −2ζ/√(1 − ζ²) of the two oscillatory points, ±0.1/√0.9975, padded by 6 % of
+        // their span; the real root is not on the axis.
+        let r = VgPlot::damping_range(&plot.shown(), DampingAxis::G);
+        let g = 0.1 / 0.9975f64.sqrt();
+        let want = g + 0.06 * 2.0 * g;
         assert!(
-            (r.start + 0.112).abs() < 1e-9 && (r.end - 0.112).abs() < 1e-9,
+            (r.start + want).abs() < 1e-9 && (r.end - want).abs() < 1e-9,
             "{r:?}"
         );
     }
 
     #[test]
     fn a_heavily_damped_mode_does_not_crush_the_crossing() {
-        // g from −0.2 to 1.8 (the Goland wing's bending mode): the stable side is cut at
-        // 3 × 0.2 = 0.6, padded by 6 % of the 0.8 span.
+        // ζ from −0.1 to 0.9 (the Goland wing's bending mode): g from +0.201 (unstable) to
+        // −4.13; the stable side is cut at 3 × 0.201, padded by 6 % of the span.
         let plot = VgPlot {
             title: String::new(),
             modes: vec![ModeCurve {
@@ -387,9 +396,25 @@ mod tests {
             divergence_speed: None,
             style: VgStyle::default(),
         };
-        let r = VgPlot::damping_range(&plot.shown());
+        let r = VgPlot::damping_range(&plot.shown(), DampingAxis::G);
+        let g = 0.2 / 0.99f64.sqrt();
+        let pad = 0.06 * 4.0 * g;
         assert!(
-            (r.start + 0.248).abs() < 1e-9 && (r.end - 0.648).abs() < 1e-9,
+            (r.start + 3.0 * g + pad).abs() < 1e-9 && (r.end - g - pad).abs() < 1e-9,
+            "{r:?}"
+        );
+        // In ζ (%) the unstable side is negative: −10 % to 90 %, cut at 30 %.
+        let zeta = VgPlot {
+            style: VgStyle {
+                damping: DampingAxis::Zeta,
+                ..VgStyle::default()
+            },
+            ..plot
+        };
+        let r = VgPlot::damping_range(&zeta.shown(), DampingAxis::Zeta);
+        let pad = 0.06 * 40.0;
+        assert!(
+            (r.start + 10.0 + pad).abs() < 1e-9 && (r.end - 30.0 - pad).abs() < 1e-9,
             "{r:?}"
         );
     }
