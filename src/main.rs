@@ -131,12 +131,9 @@ fn main() -> ExitCode {
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // One line: the outermost context and its causes.
-            let mut line = format!("error: {e}");
-            for cause in e.chain().skip(1) {
-                line.push_str(&format!(": {cause}"));
-            }
-            eprintln!("{line}");
+            // One line: the outermost context and its causes, each once.
+            let root: &(dyn std::error::Error + 'static) = e.as_ref();
+            eprintln!("error: {}", pipeline::engine::error::one_line(root));
             ExitCode::from(exit_code(&e))
         }
     }

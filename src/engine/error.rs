@@ -7,6 +7,22 @@ use super::{LockError, ManifestError};
 use std::io;
 use std::path::PathBuf;
 
+/// An error and its causes as one line, `: `-joined, each cause once: a cause whose text the
+/// line already holds (an error that quotes its source in its own message) is not repeated.
+pub fn one_line(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut line = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        let text = c.to_string();
+        if !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+        cur = c.source();
+    }
+    line
+}
+
 /// Errors of a stage's own work.
 #[derive(Debug, thiserror::Error)]
 pub enum StageError {
@@ -21,7 +37,7 @@ pub enum StageError {
     #[error("cannot record the outputs: {0}")]
     Outputs(#[source] serde_json::Error),
     /// Any other failure of the stage, with its typed cause ([`StageError::other`]); the
-    /// message is the cause's own (one line).
+    /// message is the cause's own (one line), the cause its source (see [`one_line`]).
     #[error("{0}")]
     Other(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// Any other stage-specific failure, already phrased for the user.
@@ -85,6 +101,14 @@ pub enum EngineError {
         stage: String,
         source: Box<StageError>,
     },
+    /// A stage failed, and recording its failure in the manifest failed too (e.g. a full
+    /// disk): the stage's error is the cause shown, the manifest's is the note after it.
+    #[error("stage {stage} failed (and the failure could not be recorded: {manifest})")]
+    StageUnrecorded {
+        stage: String,
+        source: Box<StageError>,
+        manifest: ManifestError,
+    },
     #[error("stage {stage} cancelled; run again to continue")]
     Cancelled {
         stage: String,
@@ -98,7 +122,9 @@ impl EngineError {
     /// error, which does not downcast to [`StageError`] itself).
     pub fn stage_error(&self) -> Option<&StageError> {
         match self {
-            EngineError::Stage { source, .. } => Some(source),
+            EngineError::Stage { source, .. } | EngineError::StageUnrecorded { source, .. } => {
+                Some(source)
+            }
             _ => None,
         }
     }

@@ -109,16 +109,18 @@ impl WorkLock {
             .truncate(false)
             .open(&path)
             .map_err(io_err)?;
-        // A lock this process released a moment ago can still be held by a child it is
-        // starting: between fork and exec the child shares the open file description (and so
-        // the flock) until exec closes it. Such a lock names this PID; wait it out briefly.
+        // A lock can be held for an instant by someone who does not run: a child this process
+        // is starting shares the open file description (and so the flock) between fork and
+        // exec, and `status` takes a shared lock to see whether a run is live. Such a lock
+        // names this PID, or is gone within microseconds; wait briefly before refusing.
         let mut tries = 0;
         loop {
             match file.try_lock() {
                 Ok(()) => break,
                 Err(TryLockError::WouldBlock) => {
                     let holder = read_holder(&mut file);
-                    if holder.pid == Some(std::process::id()) && tries < 100 {
+                    let own = holder.pid == Some(std::process::id());
+                    if tries < if own { 100 } else { 5 } {
                         tries += 1;
                         std::thread::sleep(std::time::Duration::from_millis(10));
                         continue;

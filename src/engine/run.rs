@@ -47,7 +47,12 @@ impl fmt::Display for StatusReport {
         }
         for s in &self.plan.stages {
             match (&s.decision, &self.running) {
-                (Decision::Interrupted, Some(_)) => writeln!(f, "{}: running", s.name)?,
+                (Decision::Interrupted, Some(h)) => writeln!(
+                    f,
+                    "{}: running (pid {})",
+                    s.name,
+                    h.pid.map_or("?".to_string(), |p| p.to_string())
+                )?,
                 (d, _) => writeln!(f, "{}: {d}", s.name)?,
             }
         }
@@ -294,7 +299,16 @@ impl Run<'_> {
             reason: reason.clone(),
             message,
         };
-        self.save(name, record)?;
+        // The stage's own error comes first: a failure to record it (a full disk, say) is a
+        // note on it, not a replacement.
+        if let Err(manifest) = self.save(name, record) {
+            let _ = self.say(&format!("{name}: failed: {reason}"));
+            return Err(EngineError::StageUnrecorded {
+                stage: name.to_string(),
+                source: Box::new(e),
+                manifest,
+            });
+        }
         self.say(&format!("{name}: failed: {reason}"))?;
         Err(EngineError::Stage {
             stage: name.to_string(),

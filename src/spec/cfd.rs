@@ -233,6 +233,7 @@ impl CfdSpec {
             );
         }
         self.slopes.check(c);
+        self.slopes.check_against_morph(c, self.morph.duration);
     }
 
     /// The CFD density and chord agree with the flight density and the structural chord,
@@ -430,6 +431,32 @@ impl MeshSpec {
 }
 
 impl SlopesSpec {
+    /// The window and the evaluation step fit in the morph: a longer window would average the
+    /// whole morph into one value, a longer step would evaluate nothing during it.
+    fn check_against_morph(&self, c: &mut Checks, duration: f64) {
+        if !(duration.is_finite() && duration > 0.0) {
+            return;
+        }
+        if let Some(w) = self.window.filter(|w| w.is_finite()) {
+            c.require(
+                w <= duration,
+                "cfd.slopes.window",
+                format!(
+                    "expected a window no longer than the morph (cfd.morph.duration = {duration} s); a longer one averages the whole morph into one value"
+                ),
+            );
+        }
+        if let Some(e) = self.evaluate_every.filter(|e| e.is_finite() && *e > 0.0) {
+            c.require(
+                e <= duration,
+                "cfd.slopes.evaluate_every",
+                format!(
+                    "expected a step no longer than the morph (cfd.morph.duration = {duration} s), so that the morph is evaluated"
+                ),
+            );
+        }
+    }
+
     fn check(&self, c: &mut Checks) {
         if let Some(w) = self.window {
             c.require(

@@ -811,6 +811,18 @@ fn second_run_on_a_locked_work_dir_is_refused_with_the_holder_pid() {
         "the first run ended before the second was refused"
     );
     assert!(text(&second.stdout).is_empty(), "{}", describe(&second));
+    // `status` names the live run's PID on the stage it holds (while it still runs).
+    let o = pipeline(&[
+        "status",
+        path_str(&smoke_spec()),
+        "--work-dir",
+        path_str(&work),
+    ]);
+    let status_text = text(&o.stdout);
+    if first.try_wait().unwrap().is_none() {
+        let line = format!(": running (pid {})", first.id());
+        assert!(status_text.contains(&line), "{status_text}");
+    }
     let st = wait_child(&mut first, Duration::from_secs(120));
     assert!(
         st.success(),

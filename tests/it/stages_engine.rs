@@ -689,3 +689,34 @@ fn error_chain(e: &dyn std::error::Error) -> String {
     }
     s
 }
+
+#[test]
+fn a_failure_that_cannot_be_recorded_still_names_the_stage_and_its_cause() {
+    // The stage fails with an I/O error (as a solver on a full disk would) after making the
+    // manifest unwritable (a directory where the atomic rename must land): the error names
+    // the stage and its own cause first, the manifest second, and each once.
+    let d = tempfile::tempdir().unwrap();
+    let work = d.path().to_path_buf();
+    let stage = FnStage::new("solve", &[], serde_json::json!({}), |_ctx| {
+        let m = work.join("manifest.json");
+        let _ = std::fs::remove_file(&m);
+        std::fs::create_dir_all(m.join("blocker")).unwrap();
+        let e = std::io::Error::new(std::io::ErrorKind::StorageFull, "No space left on device");
+        Err::<Value, _>(pipeline::engine::StageError::other(e))
+    });
+    let stages = [stage];
+    let e = engine(&stages, d.path());
+    let err = e.run(&[], &mut std::io::sink()).unwrap_err();
+    assert!(
+        matches!(err, EngineError::StageUnrecorded { .. }),
+        "{err:?}"
+    );
+    let chain = pipeline::engine::error::one_line(&err);
+    assert!(chain.starts_with("stage solve failed"), "{chain}");
+    assert!(chain.contains("could not be recorded"), "{chain}");
+    assert_eq!(
+        chain.matches("No space left on device").count(),
+        1,
+        "{chain}"
+    );
+}
