@@ -287,6 +287,7 @@ fn run(
         force,
         progress: !quiet,
         catch_signals: true,
+        ..Options::default()
     };
     let mut out: Box<dyn std::io::Write> = if quiet {
         Box::new(std::io::sink())

@@ -99,13 +99,20 @@ impl<'a> Engine<'a> {
         self.cancel.clone()
     }
 
+    /// Stop this run with `token` (shared with other runs, e.g. the cases of a study under
+    /// one signal handler) instead of a token of its own.
+    pub fn set_cancel_token(&mut self, token: CancelToken) {
+        self.cancel = token;
+    }
+
     /// What a run with `force` would do.
     pub fn plan(&self, force: &[String]) -> Result<Plan, EngineError> {
         let manifest = Manifest::load(&self.work)?;
         self.plan_with(&manifest, force)
     }
 
-    fn plan_with(&self, manifest: &Manifest, force: &[String]) -> Result<Plan, EngineError> {
+    /// What a run with `force` would do against `manifest`.
+    pub fn plan_with(&self, manifest: &Manifest, force: &[String]) -> Result<Plan, EngineError> {
         let p = planner::plan(&self.stages, manifest, &self.versions, force, &self.work)?;
         Ok(p)
     }

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use crate::cfd::foam::Case;
 use crate::cfd::foam::case as foamcase;
 use crate::cfd::foam::version::{self, Installation};
-use crate::engine::runner::ProgressHub;
+use crate::engine::runner::{CancelToken, ProgressHub};
 use crate::engine::{Engine, EngineError, RunReport, Stage, StatusReport, Versions};
 use crate::spec::AeroBackend;
 
@@ -59,6 +59,10 @@ pub struct Options {
     pub progress: bool,
     /// Install Ctrl-C / SIGTERM handlers.
     pub catch_signals: bool,
+    /// Cancel the run with this token (shared by the cases of a study) instead of its own.
+    pub cancel: Option<CancelToken>,
+    /// Run only this stage and the stages it depends on (a study's shared work).
+    pub until: Option<String>,
 }
 
 /// A pipeline ready to run: its setup, work directory, OpenFOAM installation and case.
@@ -134,13 +138,39 @@ impl Pipeline {
         f: impl FnOnce(&Engine<'_>) -> Result<T, EngineError>,
     ) -> Result<T, PlanError> {
         let stages = stages::build(self.env());
-        let refs: Vec<&dyn Stage> = stages.iter().map(|s| s.as_ref()).collect();
+        let mut refs: Vec<&dyn Stage> = stages.iter().map(|s| s.as_ref()).collect();
+        if let Some(last) = &opts.until {
+            refs = with_ancestors(refs, last);
+        }
         let mut engine = Engine::new(refs, &self.work, self.versions())?;
         engine.catch_signals = opts.catch_signals;
-        if opts.progress {
-            engine.supervision.progress = ProgressHub::auto();
+        engine.supervision.progress = if opts.progress {
+            ProgressHub::auto()
+        } else {
+            ProgressHub::Off
+        };
+        if let Some(token) = &opts.cancel {
+            engine.set_cancel_token(token.clone());
         }
         Ok(f(&engine)?)
+    }
+
+    /// Each stage's name and fingerprint, in dependency order (independent of what the
+    /// work directory holds).
+    pub fn fingerprints(&self) -> Result<Vec<(String, String)>, PlanError> {
+        let plan = self.with_engine(&Options::default(), |e| {
+            e.plan_with(&crate::engine::Manifest::default(), &[])
+        })?;
+        Ok(plan
+            .stages
+            .into_iter()
+            .map(|s| (s.name, s.fingerprint))
+            .collect())
+    }
+
+    /// The work directory.
+    pub fn work(&self) -> &Path {
+        &self.work
     }
 
     /// Run the pipeline, explaining each stage decision on `out`.
@@ -152,4 +182,18 @@ impl Pipeline {
     pub fn status(&self) -> Result<StatusReport, PlanError> {
         self.with_engine(&Options::default(), |e| e.status())
     }
+}
+
+/// `last` and every stage it depends on, directly or not (the order kept).
+fn with_ancestors<'s>(stages: Vec<&'s dyn Stage>, last: &str) -> Vec<&'s dyn Stage> {
+    let mut keep = std::collections::BTreeSet::from([last.to_string()]);
+    for s in stages.iter().rev() {
+        if keep.contains(s.name()) {
+            keep.extend(s.deps().iter().map(|d| d.to_string()));
+        }
+    }
+    stages
+        .into_iter()
+        .filter(|s| keep.contains(s.name()))
+        .collect()
 }

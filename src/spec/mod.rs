@@ -20,6 +20,7 @@ pub mod flight;
 pub mod modes;
 pub mod range;
 pub mod report;
+pub mod study;
 pub mod wing;
 
 use std::path::Path;
@@ -37,6 +38,7 @@ pub use modes::{DampingSpec, ModeShapes, ModesSpec};
 pub use range::RangeSpec;
 pub use report::{DampingChoice, F06States, FrequencyChoice, ReportSpec};
 pub use source::MAX_SPEC_BYTES;
+pub use study::{Combine, Study, StudyCase, StudySpec};
 pub use wing::{
     BoxBeamSpec, MassFractionsSpec, TelescopicWingSpec, TypicalSectionSpec, UniformWingSpec,
     WingSpec,
@@ -76,6 +78,9 @@ pub struct Spec {
     /// How results are shown (damping and frequency units, the F06 states).
     #[serde(default)]
     pub report: ReportSpec,
+    /// A parameter study: the cases are this spec with the listed values substituted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study: Option<StudySpec>,
 }
 
 impl Spec {
@@ -104,6 +109,17 @@ impl Spec {
             }
         });
         Err(SpecErrors::new(located.collect()))
+    }
+
+    /// Read and validate a study spec and expand it into its cases, each validated as a
+    /// whole; `Ok(None)` for a spec without a `study` section.
+    pub fn load_study(path: &Path) -> Result<Option<Study>, SpecErrors> {
+        let text = source::read(path)?;
+        let base = Spec::parse(&text, path)?;
+        if base.study.is_none() {
+            return Ok(None);
+        }
+        Study::expand(&base, &text, path).map(Some)
     }
 
     /// The speeds of the sweep, m/s.
@@ -174,6 +190,9 @@ impl Spec {
                 _ => None,
             };
             cfd.check_against(c, self.flight.density, chord);
+        }
+        if let Some(s) = &self.study {
+            s.check(c);
         }
     }
 }

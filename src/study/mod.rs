@@ -1,4 +1,17 @@
-//! Studies of many cases: what they share and what they tell together. [`gci`] estimates the
-//! discretisation uncertainty of a mesh-refinement study.
+//! Studies of many cases: what they share and what they tell together.
+//!
+//! - [`gci`]: the discretisation uncertainty of a mesh-refinement study;
+//! - [`run`]: a parameter study (the spec's `study` section) run as one normal pipeline per
+//!   case in `<work>/cases/<id>/`;
+//! - [`share`]: stages with identical fingerprints in several cases run once;
+//! - [`schedule`]: the cases on worker threads within a core budget, with progress;
+//! - [`combine`]: the combined CSVs, figures and report in `<work>/results/`.
 
+pub mod combine;
+mod figures;
 pub mod gci;
+pub mod run;
+pub mod schedule;
+pub mod share;
+
+pub use run::{CaseRun, CaseStatus, StudyError, StudyOptions, StudyRun, case_dir, clean};

@@ -9,7 +9,8 @@
 //! - [`LiftPlot`] (`lift.rs`): lift against span during the morph and against time after it
 //!   (Fig 6);
 //! - [`FlutterTimePlot`] (`flutter_time.rs`): flutter speed against time, CFD and thin-airfoil
-//!   slopes (Fig 7).
+//!   slopes (Fig 7);
+//! - [`XyPlot`] (`xy.rs`): named curves against one axis (the studies' figures).
 //!
 //! The shared machinery: the [`Figure`] trait and rendering to SVG and PNG (`render.rs`), the
 //! print size and the font sizes in points (`print.rs`: figures are laid out for a paper at
@@ -55,6 +56,7 @@ mod span_sweep;
 mod text;
 mod units;
 mod vg;
+mod xy;
 
 pub use axes::{padded_range, tick_label};
 pub use error::PlotError;
@@ -69,3 +71,4 @@ pub use units::{DampingAxis, FrequencyUnit, Units, significant};
 pub use vg::{
     Crossing, CrossingKind, ModeCurve, VgPlot, VgPoint, VgStyle, curve_crossings, mode_look,
 };
+pub use xy::XyPlot;

@@ -1,0 +1,554 @@
+//! A study ready to run: each case a normal [`Pipeline`] in `<work>/cases/<id>/` (its own
+//! manifest, lock, logs and resume), the shared stores in `<work>/shared/`, the combined
+//! results in `<work>/results/`. The whole study holds the lock of `<work>` while it runs.
+
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::engine::runner::CancelToken;
+use crate::engine::{Decision, LockError, WorkLock};
+use crate::pipeline::{Options, Pipeline, PlanError};
+
+use super::schedule::{self, Outcome, Task};
+use super::share::{self, ShareError, SharePlan};
+
+/// Errors of a study.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    #[error(transparent)]
+    Share(#[from] ShareError),
+    #[error(transparent)]
+    Lock(#[from] LockError),
+    #[error("no case `{id}` in the study; its cases are: {known}")]
+    UnknownCase { id: String, known: String },
+    #[error("unknown stage `{name}` for --force; the stages are: {known}")]
+    UnknownStage { name: String, known: String },
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{failed} of {total} case(s) did not finish: {first}")]
+    Cases {
+        failed: usize,
+        total: usize,
+        first: String,
+    },
+    #[error("the study was cancelled")]
+    Cancelled { signal: Option<i32> },
+    #[error(transparent)]
+    Results(#[from] super::combine::CombineError),
+}
+
+/// One case of a study, ready to run.
+pub struct CaseRun {
+    /// The case id (its directory name).
+    pub id: String,
+    /// The varied values, per dotted path.
+    pub values: Vec<(String, Value)>,
+    /// The case's pipeline, in `<work>/cases/<id>/`.
+    pub pipeline: Pipeline,
+}
+
+/// How a study run was asked for.
+#[derive(Debug, Clone, Default)]
+pub struct StudyOptions {
+    /// Stages to rerun (with their dependents) in every selected case.
+    pub force: Vec<String>,
+    /// Run only this case (and the shared work it needs).
+    pub case: Option<String>,
+    /// Cases at once (0: the cores divided by the largest case's MPI ranks).
+    pub jobs: usize,
+    /// Install the Ctrl-C / SIGTERM handler.
+    pub catch_signals: bool,
+}
+
+/// A study: its cases, what they share, and where it works.
+pub struct StudyRun {
+    /// The study's name (the base spec's).
+    pub name: String,
+    /// `<work>`.
+    pub root: PathBuf,
+    /// The varied paths, in order.
+    pub paths: Vec<String>,
+    /// The cases.
+    pub cases: Vec<CaseRun>,
+    /// What the cases share.
+    pub share: SharePlan,
+    /// One pipeline per store (the setup of its first member, in the store's directory).
+    stores: Vec<Pipeline>,
+    /// Pairs of cases (indices) that differ only in the angle of attack.
+    pub pairs: Vec<(usize, usize)>,
+    /// Per case, its stages in order with their fingerprints.
+    fingerprints: Vec<Vec<(String, String)>>,
+}
+
+/// `<work>/cases/<id>`.
+pub fn case_dir(root: &Path, id: &str) -> PathBuf {
+    root.join("cases").join(id)
+}
+
+impl StudyRun {
+    /// Plan the study: fingerprint every case, find the shared stores, give each store a
+    /// pipeline of its own. `pairs` are indices into `cases`.
+    pub fn new(
+        name: &str,
+        root: &Path,
+        paths: Vec<String>,
+        cases: Vec<CaseRun>,
+        pairs: Vec<(usize, usize)>,
+        command: &[String],
+    ) -> Result<Self, StudyError> {
+        let fingerprints = cases
+            .iter()
+            .map(|c| c.pipeline.fingerprints())
+            .collect::<Result<Vec<_>, _>>()?;
+        let share = share::plan(&fingerprints, &root.join("shared"));
+        let stores = share
+            .stores
+            .iter()
+            .map(|s| {
+                let leader = &cases[s.members[0]].pipeline;
+                Pipeline::new(leader.setup().clone(), &s.dir, command.to_vec())
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(StudyRun {
+            name: name.to_string(),
+            root: root.to_path_buf(),
+            paths,
+            cases,
+            share,
+            stores,
+            pairs,
+            fingerprints,
+        })
+    }
+
+    /// The cases a run or status covers: one (`--case`) or all.
+    pub fn selected(&self, case: Option<&str>) -> Result<Vec<usize>, StudyError> {
+        match case {
+            None => Ok((0..self.cases.len()).collect()),
+            Some(id) => match self.cases.iter().position(|c| c.id == id) {
+                Some(i) => Ok(vec![i]),
+                None => Err(StudyError::UnknownCase {
+                    id: id.to_string(),
+                    known: self
+                        .cases
+                        .iter()
+                        .map(|c| c.id.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                }),
+            },
+        }
+    }
+
+    /// The default number of cases at once: the cores divided by the largest case's ranks.
+    pub fn default_jobs(&self) -> usize {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        (cores / self.max_np()).max(1)
+    }
+
+    fn max_np(&self) -> usize {
+        self.cases
+            .iter()
+            .map(|c| np(&c.pipeline))
+            .max()
+            .unwrap_or(1)
+    }
+
+    /// Every name in `force` is a stage of the cases.
+    fn check_force(&self, force: &[String]) -> Result<(), StudyError> {
+        let names: Vec<&str> = self
+            .fingerprints
+            .first()
+            .map(|f| f.iter().map(|(s, _)| s.as_str()).collect())
+            .unwrap_or_default();
+        match force.iter().find(|f| !names.contains(&f.as_str())) {
+            None => Ok(()),
+            Some(f) => Err(StudyError::UnknownStage {
+                name: f.clone(),
+                known: names.join(", "),
+            }),
+        }
+    }
+
+    /// Run the selected cases (and the shared work they need), then combine the results of
+    /// every finished case. `progress` gets a line per case start and finish.
+    pub fn run(
+        &self,
+        opts: &StudyOptions,
+        progress: Box<dyn Write + Send>,
+    ) -> Result<Vec<CaseStatus>, StudyError> {
+        self.check_force(&opts.force)?;
+        let selected = self.selected(opts.case.as_deref())?;
+        let _lock = WorkLock::acquire(&self.root)?;
+        self.write_index()?;
+        let (tasks, what) = self.tasks(&selected);
+        let cancel = CancelToken::new();
+        let _signals = if opts.catch_signals {
+            Some(signal_runtime(&cancel).map_err(|source| StudyError::Write {
+                path: self.root.clone(),
+                source,
+            })?)
+        } else {
+            None
+        };
+        let jobs = if opts.jobs == 0 {
+            self.default_jobs()
+        } else {
+            opts.jobs
+        };
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let progress = Mutex::new(progress);
+        let outcomes = schedule::run_all(&tasks, jobs, cores, &cancel, &progress, |t| {
+            self.run_task(what[t], &opts.force, &cancel)
+        });
+        let statuses = self.statuses()?;
+        super::combine::write_all(self, &statuses)?;
+        if cancel.is_cancelled() {
+            return Err(StudyError::Cancelled {
+                signal: cancel.signal(),
+            });
+        }
+        failures(&tasks, &outcomes)?;
+        Ok(statuses)
+    }
+
+    /// The tasks for the selected cases: the stores they need (in store order), then the
+    /// cases; and what each task is.
+    fn tasks(&self, selected: &[usize]) -> (Vec<Task>, Vec<Job>) {
+        let mut need = vec![false; self.share.stores.len()];
+        for &c in selected {
+            let mut s = self.share.seed[c];
+            while let Some(k) = s {
+                need[k] = true;
+                s = self.share.stores[k].from;
+            }
+        }
+        let mut tasks = Vec::new();
+        let mut what = Vec::new();
+        let mut task_of_store = vec![None; need.len()];
+        for (k, store) in self.share.stores.iter().enumerate() {
+            if !need[k] {
+                continue;
+            }
+            task_of_store[k] = Some(tasks.len());
+            tasks.push(Task {
+                label: format!("shared {}", dir_name(&store.dir)),
+                deps: store
+                    .from
+                    .and_then(|j| task_of_store[j])
+                    .into_iter()
+                    .collect(),
+                cores: np(&self.stores[k]),
+                counted: false,
+            });
+            what.push(Job::Store(k));
+        }
+        for &c in selected {
+            tasks.push(Task {
+                label: format!("case {}", self.cases[c].id),
+                deps: self.share.seed[c]
+                    .and_then(|k| task_of_store[k])
+                    .into_iter()
+                    .collect(),
+                cores: np(&self.cases[c].pipeline),
+                counted: true,
+            });
+            what.push(Job::Case(c));
+        }
+        (tasks, what)
+    }
+
+    /// Seed and run one store or case; the stage lines go to `run.log` in its directory.
+    fn run_task(&self, job: Job, force: &[String], cancel: &CancelToken) -> Result<(), String> {
+        let (pipeline, seed_from, until) = match job {
+            Job::Store(k) => {
+                let s = &self.share.stores[k];
+                (&self.stores[k], s.from, Some(s.stage.clone()))
+            }
+            Job::Case(c) => (&self.cases[c].pipeline, self.share.seed[c], None),
+        };
+        let own: Vec<&str> = match job {
+            Job::Store(k) => self.share.stores[k]
+                .chain
+                .iter()
+                .map(|(s, _)| s.as_str())
+                .collect(),
+            Job::Case(c) => self.fingerprints[c]
+                .iter()
+                .map(|(s, _)| s.as_str())
+                .collect(),
+        };
+        let seeded: Vec<&str> = seed_from.map_or_else(Vec::new, |k| {
+            self.share.stores[k]
+                .chain
+                .iter()
+                .map(|(s, _)| s.as_str())
+                .collect()
+        });
+        let (force, reseed) = split_force(force, &own, &seeded);
+        if let Some(k) = seed_from {
+            let s = &self.share.stores[k];
+            share::seed(&s.dir, pipeline.work(), &s.chain, reseed).map_err(|e| e.to_string())?;
+        }
+        let opts = Options {
+            force,
+            progress: false,
+            catch_signals: false,
+            cancel: Some(cancel.clone()),
+            until,
+        };
+        let mut log = run_log(pipeline.work()).map_err(|e| e.to_string())?;
+        pipeline
+            .run(&opts, &mut log)
+            .map(|_| ())
+            .map_err(|e| error_line(&e))
+    }
+
+    /// Per case, where it stands (from its manifest).
+    pub fn statuses(&self) -> Result<Vec<CaseStatus>, StudyError> {
+        self.cases
+            .iter()
+            .map(|c| {
+                let report = c.pipeline.status()?;
+                Ok(CaseStatus::of(&report.plan.stages))
+            })
+            .collect()
+    }
+
+    /// The status table: a line per case, or every stage of one case.
+    pub fn status_text(&self, case: Option<&str>) -> Result<String, StudyError> {
+        if let Some(id) = case {
+            let i = self.selected(Some(id))?[0];
+            return Ok(format!("{}", self.cases[i].pipeline.status()?));
+        }
+        let mut out = String::new();
+        for (c, s) in self.cases.iter().zip(self.statuses()?) {
+            out.push_str(&format!("{}: {}\n", c.id, s.text()));
+        }
+        Ok(out)
+    }
+
+    /// `<work>/study.json`: the cases, their values and directories.
+    fn write_index(&self) -> Result<(), StudyError> {
+        #[derive(Serialize)]
+        struct Entry<'a> {
+            id: &'a str,
+            values: serde_json::Map<String, Value>,
+            work_dir: PathBuf,
+        }
+        let entries: Vec<Entry> = self
+            .cases
+            .iter()
+            .map(|c| Entry {
+                id: &c.id,
+                values: c.values.iter().cloned().collect(),
+                work_dir: PathBuf::from("cases").join(&c.id),
+            })
+            .collect();
+        let v = serde_json::json!({"study": self.name, "paths": self.paths, "cases": entries});
+        let path = self.root.join(INDEX);
+        let text = serde_json::to_string_pretty(&v).unwrap_or_default() + "\n";
+        crate::atomic::write_str(&path, &text).map_err(|source| StudyError::Write { path, source })
+    }
+}
+
+/// The file that marks a study's work directory.
+pub const INDEX: &str = "study.json";
+
+/// What a task runs.
+#[derive(Debug, Clone, Copy)]
+enum Job {
+    Store(usize),
+    Case(usize),
+}
+
+/// Where one case stands.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CaseStatus {
+    /// Every stage done.
+    Done,
+    /// A stage failed (the stage and its reason).
+    Failed(String),
+    /// Some stages still to run (how many, and the first with its decision).
+    Incomplete(usize, String),
+}
+
+impl CaseStatus {
+    fn of(stages: &[crate::engine::StagePlan]) -> Self {
+        if let Some(s) = stages
+            .iter()
+            .find(|s| matches!(s.decision, Decision::Failed(_)))
+        {
+            return CaseStatus::Failed(format!("{}: {}", s.name, s.decision));
+        }
+        let left: Vec<_> = stages.iter().filter(|s| s.runs()).collect();
+        match left.first() {
+            None => CaseStatus::Done,
+            Some(s) => CaseStatus::Incomplete(left.len(), format!("{}: {}", s.name, s.decision)),
+        }
+    }
+
+    /// `done`, `failed` or `incomplete` (for `cases.csv`).
+    pub fn word(&self) -> &'static str {
+        match self {
+            CaseStatus::Done => "done",
+            CaseStatus::Failed(_) => "failed",
+            CaseStatus::Incomplete(..) => "incomplete",
+        }
+    }
+
+    fn text(&self) -> String {
+        match self {
+            CaseStatus::Done => "done".into(),
+            CaseStatus::Failed(w) => format!("failed ({w})"),
+            CaseStatus::Incomplete(n, first) => format!("{n} stage(s) to run ({first})"),
+        }
+    }
+}
+
+/// The `--force` of one task: the stages it runs itself, and whether its shared stages
+/// must be copied again. A forced shared stage is rerun in its store; the task then copies
+/// the store again and reruns its first own stage after the copied ones.
+fn split_force(force: &[String], own: &[&str], seeded: &[&str]) -> (Vec<String>, bool) {
+    let reseed = force.iter().any(|f| seeded.contains(&f.as_str()));
+    let mut mine: Vec<String> = force
+        .iter()
+        .filter(|f| own.contains(&f.as_str()) && !seeded.contains(&f.as_str()))
+        .cloned()
+        .collect();
+    if reseed && let Some(next) = own.iter().find(|s| !seeded.contains(s)) {
+        mine.push(next.to_string());
+    }
+    (mine, reseed)
+}
+
+/// The MPI ranks of a pipeline (1 without CFD).
+fn np(p: &Pipeline) -> usize {
+    p.setup()
+        .cfd
+        .as_ref()
+        .map_or(1, |c| c.execution.np.max(1) as usize)
+}
+
+/// The last component of a directory, for labels.
+fn dir_name(p: &Path) -> String {
+    p.file_name().map_or_else(
+        || p.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+/// `<dir>/run.log`, appended to: the stage lines of every run of the case.
+fn run_log(dir: &Path) -> std::io::Result<std::fs::File> {
+    std::fs::create_dir_all(dir)?;
+    OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(dir.join("run.log"))
+}
+
+/// An error and its causes on one line.
+fn error_line(e: &dyn std::error::Error) -> String {
+    let mut line = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        line.push_str(&format!(": {c}"));
+        cause = c.source();
+    }
+    line
+}
+
+/// The error for tasks that did not finish, if any.
+fn failures(tasks: &[Task], outcomes: &[Outcome]) -> Result<(), StudyError> {
+    let bad: Vec<String> = tasks
+        .iter()
+        .zip(outcomes)
+        .filter(|(t, _)| t.counted)
+        .filter_map(|(t, o)| match o {
+            Outcome::Done(_) => None,
+            Outcome::Failed(e) => Some(format!("{}: {e}", t.label)),
+            Outcome::NotRun(w) => Some(format!("{}: not run ({w})", t.label)),
+        })
+        .collect();
+    match bad.first() {
+        None => Ok(()),
+        Some(first) => Err(StudyError::Cases {
+            failed: bad.len(),
+            total: tasks.iter().filter(|t| t.counted).count(),
+            first: first.clone(),
+        }),
+    }
+}
+
+/// A runtime whose only task turns Ctrl-C / SIGTERM / SIGUSR1 into `cancel` (kept alive by
+/// the caller for the whole study).
+fn signal_runtime(cancel: &CancelToken) -> std::io::Result<tokio::runtime::Runtime> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()?;
+    {
+        let _guard = rt.enter();
+        crate::engine::runner::cancel_on_signals(cancel.clone())?;
+    }
+    Ok(rt)
+}
+
+/// Remove a study's work directory, or one case's (`case`), refusing while a run holds
+/// its lock. Returns whether anything was removed.
+pub fn clean(root: &Path, case: Option<&str>) -> Result<bool, crate::engine::CleanError> {
+    if let Some(id) = case {
+        return crate::engine::clean(&case_dir(root, id));
+    }
+    if !root.exists() {
+        return Ok(false);
+    }
+    let lock = WorkLock::acquire(root)?;
+    for sub in ["cases", "shared"] {
+        if let Ok(entries) = std::fs::read_dir(root.join(sub)) {
+            for e in entries.flatten() {
+                let _held = WorkLock::acquire(&e.path())?;
+            }
+        }
+    }
+    let r = std::fs::remove_dir_all(root).map_err(|source| crate::engine::CleanError::Remove {
+        path: root.to_path_buf(),
+        source,
+    });
+    drop(lock);
+    r.map(|_| true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forcing_a_shared_stage_reruns_it_in_the_store_and_copies_again() {
+        let own = ["geometry", "mesh", "init", "morph", "settle", "forces"];
+        let seeded = ["geometry", "mesh", "init"];
+        let f = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            split_force(&f(&["settle"]), &own, &seeded),
+            (f(&["settle"]), false)
+        );
+        assert_eq!(
+            split_force(&f(&["mesh"]), &own, &seeded),
+            (f(&["morph"]), true)
+        );
+        assert_eq!(
+            split_force(&f(&["mesh"]), &seeded, &[]),
+            (f(&["mesh"]), false)
+        );
+    }
+}
