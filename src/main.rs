@@ -17,6 +17,8 @@ use pipeline::pipeline::{Options, Pipeline, PlanError, recorded_backend};
 use pipeline::results::{FlutterTimeRow, SummaryRow};
 use pipeline::spec::{AeroBackend, Spec, SpecError};
 
+mod study_cmd;
+
 /// Flutter of a span-morphing wing, from strip theory or from OpenFOAM simulations of the morph.
 #[derive(Debug, Parser)]
 #[command(name = "pipeline", version, about, long_about = None, propagate_version = true)]
@@ -46,6 +48,11 @@ enum Command {
         json: bool,
         #[command(flatten)]
         large: LargeArg,
+        #[command(flatten)]
+        case: CaseArg,
+        /// A study's cases run at once [default: the cores divided by the cases' MPI ranks].
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+        jobs: Option<u32>,
     },
     /// Check a pipeline spec without running anything.
     Validate {
@@ -66,13 +73,17 @@ enum Command {
         work: WorkDirArg,
         #[command(flatten)]
         aero: AeroArg,
+        #[command(flatten)]
+        case: CaseArg,
     },
-    /// Remove a run's work directory.
+    /// Remove a run's work directory (a study's, or one case's with --case).
     Clean {
         /// The pipeline spec (YAML).
         file: PathBuf,
         #[command(flatten)]
         work: WorkDirArg,
+        #[command(flatten)]
+        case: CaseArg,
     },
 }
 
@@ -81,6 +92,13 @@ struct WorkDirArg {
     /// Work directory of the run [default: runs/<pipeline name>].
     #[arg(long, value_name = "DIR")]
     work_dir: Option<PathBuf>,
+}
+
+#[derive(Debug, clap::Args)]
+struct CaseArg {
+    /// For a study: only this case (its id, as `pipeline status` lists them).
+    #[arg(long, value_name = "ID")]
+    case: Option<String>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -204,6 +222,9 @@ fn setup(
 }
 
 fn dispatch(cli: Cli) -> Result<()> {
+    if study_cmd::dispatch(&cli.command)? {
+        return Ok(());
+    }
     match cli.command {
         Command::Validate {
             file,
@@ -242,8 +263,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             quiet,
             json,
             large,
+            ..
         } => run(&file, &work, &aero, force, quiet, json, large.allow_large),
-        Command::Status { file, work, aero } => {
+        Command::Status {
+            file, work, aero, ..
+        } => {
             let spec = load(&file, &aero)?;
             let dir = work_dir(&spec, &work);
             let setup = Setup::resolve(&spec, &file, backend(&aero, Some(&dir)))?;
@@ -252,7 +276,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             print!("{}", pipeline.status()?);
             Ok(())
         }
-        Command::Clean { file, work } => {
+        Command::Clean { file, work, .. } => {
             let spec = Spec::load(&file)?;
             let dir = work_dir(&spec, &work);
             if pipeline::engine::clean(&dir)

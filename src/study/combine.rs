@@ -242,6 +242,7 @@ pub(super) fn cell(v: Option<f64>) -> String {
 pub(super) fn value_cell(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), |x| format!("{x}")),
         other => other.to_string(),
     }
 }

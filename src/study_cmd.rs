@@ -1,0 +1,186 @@
+//! The commands on a study spec (one with a `study` section): every case is resolved and
+//! checked like a single run before anything starts; `run` runs them (shared work once,
+//! `--jobs` at a time), `status` and `clean` cover all cases or one (`--case`).
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+
+use pipeline::pipeline::Pipeline;
+use pipeline::pipeline::setup::Setup;
+use pipeline::spec::{Spec, Study};
+use pipeline::study::{CaseRun, CaseStatus, StudyOptions, StudyRun, case_dir};
+
+use super::{AeroArg, Command, WorkDirArg, backend, work_dir};
+
+/// Handle `cmd` when its spec is a study; `Ok(false)` for a single pipeline.
+pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
+    let (file, case) = match cmd {
+        Command::Run { file, case, .. }
+        | Command::Status { file, case, .. }
+        | Command::Clean { file, case, .. } => (file, case.case.as_deref()),
+        Command::Validate { file, .. } => (file, None),
+    };
+    let Some(study) = Spec::load_study(file)? else {
+        if case.is_some() {
+            bail!("--case applies to study specs only (a spec with a `study` section)");
+        }
+        if matches!(cmd, Command::Run { jobs: Some(_), .. }) {
+            bail!("--jobs applies to study specs only (a spec with a `study` section)");
+        }
+        return Ok(false);
+    };
+    match cmd {
+        Command::Validate {
+            work, aero, large, ..
+        } => {
+            let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
+            println!(
+                "{}: ok (a study of {} case(s), {} shared stage group(s)): {}",
+                file.display(),
+                s.cases.len(),
+                s.share.stores.len(),
+                s.cases
+                    .iter()
+                    .map(|c| c.id.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        Command::Run {
+            work,
+            aero,
+            force,
+            quiet,
+            json,
+            large,
+            jobs,
+            ..
+        } => {
+            if *json {
+                bail!("--json is not available for studies; read results/cases.csv");
+            }
+            let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
+            let opts = StudyOptions {
+                force: force.clone(),
+                case: case.map(str::to_string),
+                jobs: jobs.map_or(0, |j| j as usize),
+                catch_signals: true,
+            };
+            run(&s, &opts, *quiet)?;
+        }
+        Command::Status { work, aero, .. } => {
+            let s = prepare(&study, file, work, aero, None)?;
+            print!("{}", s.status_text(case)?);
+        }
+        Command::Clean { work, .. } => {
+            let root = work_dir(&study.base, work);
+            let dir = case.map_or_else(|| root.clone(), |id| case_dir(&root, id));
+            if let Some(id) = case
+                && study.case(id).is_none()
+            {
+                bail!("no case `{id}` in the study");
+            }
+            if pipeline::study::clean(&root, case)
+                .with_context(|| format!("cannot clean {}", dir.display()))?
+            {
+                println!("removed {}", dir.display());
+            } else {
+                println!("nothing to clean: {} does not exist", dir.display());
+            }
+        }
+    }
+    Ok(true)
+}
+
+/// Resolve every case (with the checks of a run when `allow_large` is given, else as
+/// `status` does) and plan what they share.
+fn prepare(
+    study: &Study,
+    file: &Path,
+    work: &WorkDirArg,
+    aero: &AeroArg,
+    allow_large: Option<bool>,
+) -> Result<StudyRun> {
+    let root = work_dir(&study.base, work);
+    let command: Vec<String> = std::env::args().collect();
+    let mut cases = Vec::new();
+    for case in &study.cases {
+        let dir = case_dir(&root, &case.id);
+        if aero.aero.is_some() && case.spec.cfd.is_none() {
+            bail!(
+                "{}: --aero applies to pipelines with a `cfd` section only",
+                file.display()
+            );
+        }
+        let context = || format!("case `{}`", case.id);
+        let setup = match allow_large {
+            Some(allow) => super::setup(&case.spec, file, backend(aero, None), &dir, allow)
+                .with_context(context)?,
+            None => {
+                Setup::resolve(&case.spec, file, backend(aero, Some(&dir))).with_context(context)?
+            }
+        };
+        let pipeline = Pipeline::new(setup, &dir, command.clone()).with_context(context)?;
+        cases.push(CaseRun {
+            id: case.id.clone(),
+            values: case.values.clone(),
+            pipeline,
+        });
+    }
+    let index = |id: &str| study.cases.iter().position(|c| c.id == id);
+    let pairs = study
+        .alpha_pairs()
+        .into_iter()
+        .filter_map(|(a, b)| Some((index(&a.id)?, index(&b.id)?)))
+        .collect();
+    let paths = study.paths().into_iter().map(String::from).collect();
+    StudyRun::new(&study.base.name, &root, paths, cases, pairs, &command)
+        .with_context(|| file.display().to_string())
+}
+
+/// Run the study and print its key numbers.
+fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool) -> Result<()> {
+    let t0 = std::time::Instant::now();
+    let progress: Box<dyn std::io::Write + Send> = if quiet {
+        Box::new(std::io::sink())
+    } else {
+        Box::new(std::io::stderr())
+    };
+    let statuses = s
+        .run(opts, progress)
+        .with_context(|| format!("study `{}` failed", s.name))?;
+    if quiet {
+        return Ok(());
+    }
+    println!(
+        "{:<40} {:<10} {:<18} {:>14} {:>14}",
+        "case", "status", "variant", "min V_F morph", "settled V_F"
+    );
+    for (c, st) in s.cases.iter().zip(&statuses) {
+        let rows: Vec<pipeline::results::FlutterTimeRow> = if *st == CaseStatus::Done {
+            pipeline::results::read_rows(&c.pipeline.work().join("results")).unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        let first = rows.first().map(|r| r.variant.clone()).unwrap_or_default();
+        let (lo, settled) = pipeline::study::combine::key_numbers(&rows, &first);
+        let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
+        println!(
+            "{:<40} {:<10} {:<18} {:>14} {:>14}",
+            c.id,
+            st.word(),
+            first,
+            f(lo),
+            f(settled)
+        );
+    }
+    println!(
+        "{}: {} case(s) in {:.2} s; results in {}",
+        s.name,
+        s.cases.len(),
+        t0.elapsed().as_secs_f64(),
+        s.root.join("results").display()
+    );
+    Ok(())
+}
