@@ -403,9 +403,9 @@ fn relocate(p: &SpecError, values: &[(String, Value)], text: &str, file: &Path) 
             || field.starts_with(&format!("{path}["))
             || path.starts_with(&format!("{field}."))
     });
-    if let Some((path, v)) = varied {
+    if let Some((path, _)) = varied {
         let message = if field == path {
-            format!("with {path} = {v}: {}", p.message)
+            p.message.clone()
         } else {
             format!("`{field}`: {}", p.message)
         };

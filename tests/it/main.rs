@@ -24,3 +24,4 @@ mod runner_openfoam;
 mod runner_supervise;
 mod spec_corpus;
 mod stages_engine;
+mod study;

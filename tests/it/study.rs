@@ -1,0 +1,386 @@
+//! Parameter studies through the binary on the `stub` backend: the shipped four-case study,
+//! its combined CSVs and the alpha pairs' slope against the stub's own lift model; shared
+//! stages run once; located errors for a mistyped path and unequal zipped lists; a study
+//! killed with SIGKILL resumes without recomputing its finished cases.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::util::{BIN, describe, pipeline, scratch, shipped, text};
+
+/// `pipeline run <spec> --work-dir <work> <extra>`, asserting success.
+fn run_ok(spec: &Path, work: &Path, extra: &[&str]) -> String {
+    let mut args = vec![
+        "run",
+        spec.to_str().unwrap(),
+        "--work-dir",
+        work.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = pipeline(&args);
+    assert!(o.status.success(), "{}", describe(&o));
+    text(&o.stderr)
+}
+
+/// A CSV file as its header and rows of cells.
+fn csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let headers = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    (headers, rows)
+}
+
+fn col(headers: &[String], name: &str) -> usize {
+    headers
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {headers:?}"))
+}
+
+fn manifest(work: &Path) -> serde_json::Value {
+    let p = work.join("manifest.json");
+    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+const IDS: [&str; 4] = [
+    "duration-0.4_alpha_deg-2",
+    "duration-0.4_alpha_deg-4",
+    "duration-0.8_alpha_deg-2",
+    "duration-0.8_alpha_deg-4",
+];
+
+#[test]
+fn stub_study_combines_cases_and_alpha_pairs_match_the_lifting_line() {
+    let d = scratch("study_stub");
+    let work = d.path().join("w");
+    run_ok(&shipped("study_stub"), &work, &["--jobs", "2"]);
+    let res = work.join("results");
+    let (h, rows) = csv(&res.join("cases.csv"));
+    let ids: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(ids, IDS);
+    let (dur, alpha, status) = (
+        col(&h, "cfd.morph.duration"),
+        col(&h, "cfd.wing.alpha_deg"),
+        col(&h, "status"),
+    );
+    let values: Vec<(&str, &str, &str)> = rows
+        .iter()
+        .map(|r| (r[dur].as_str(), r[alpha].as_str(), r[status].as_str()))
+        .collect();
+    assert_eq!(
+        values,
+        [
+            ("0.4", "2", "done"),
+            ("0.4", "4", "done"),
+            ("0.8", "2", "done"),
+            ("0.8", "4", "done")
+        ]
+    );
+    // Each case's key numbers are its own flutter_vs_time.csv's.
+    let lowest = col(&h, "quasi_steady.lowest_flutter_speed_morph_m_s");
+    for r in &rows {
+        let own = work
+            .join("cases")
+            .join(&r[0])
+            .join("results/flutter_vs_time.csv");
+        let (fh, frows) = csv(&own);
+        let (v, ph) = (col(&fh, "flutter_speed_cfd_m_s"), col(&fh, "phase"));
+        let min = frows
+            .iter()
+            .filter(|x| x[ph] == "morph")
+            .map(|x| x[v].parse::<f64>().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(r[lowest].parse::<f64>().unwrap(), min, "{}", r[0]);
+    }
+    // study.csv: every single-angle row of every case, and the pairs' rows.
+    let (sh, srows) = csv(&res.join("study.csv"));
+    let per_case: Vec<usize> = IDS
+        .iter()
+        .map(|id| {
+            csv(&work
+                .join("cases")
+                .join(id)
+                .join("results/flutter_vs_time.csv"))
+            .1
+            .len()
+        })
+        .collect();
+    let source = col(&sh, "slope_source");
+    let single = srows.iter().filter(|r| r[source] == "single_angle").count();
+    let paired = srows.iter().filter(|r| r[source] == "alpha_pair").count();
+    assert_eq!(single, per_case.iter().sum::<usize>());
+    assert_eq!(paired, per_case[0] + per_case[2], "one pair per duration");
+    check_pair_slopes(&work);
+    for f in [
+        "report.html",
+        "flutter_vs_time.svg",
+        "lift_vs_time.png",
+        "key_vs_cfd_morph_duration.svg",
+    ] {
+        assert!(res.join(f).is_file(), "{f}");
+    }
+}
+
+/// The stub's lift is C_L = a(AR)·α lagged by Wagner's function (linear in α, zero at α = 0),
+/// so ΔC_L/Δα equals each angle's C_L/α; once settled it is the lifting line's
+/// a = a₀/(1 + a₀/(π AR)) with a₀ = 2π and AR = 2S/c̄ of the final span.
+fn check_pair_slopes(work: &Path) {
+    let (h, rows) = csv(&work.join("results/alpha_pairs.csv"));
+    let (case, t, slope) = (
+        col(&h, "case"),
+        col(&h, "time_s"),
+        col(&h, "pair_slope_per_rad"),
+    );
+    for r in &rows {
+        let own = work.join("cases").join(&r[case]).join("results/slopes.csv");
+        let (oh, orows) = csv(&own);
+        let at = orows
+            .iter()
+            .find(|x| {
+                let (a, b): (f64, f64) = (
+                    x[col(&oh, "time_s")].parse().unwrap(),
+                    r[t].parse().unwrap(),
+                );
+                (a - b).abs() < 1e-12
+            })
+            .unwrap_or_else(|| panic!("{} has no time {}", r[case], r[t]));
+        let single: f64 = at[col(&oh, "slope_per_rad")].parse().unwrap();
+        let pair: f64 = r[slope].parse().unwrap();
+        // The force files carry about 10 significant digits.
+        assert!(
+            (pair - single).abs() <= 1e-7 * single,
+            "{} t={}: {pair} vs {single}",
+            r[case],
+            r[t]
+        );
+    }
+    let a0 = std::f64::consts::TAU;
+    let ar = 2.0 * 2.0 / 0.6;
+    let settled = a0 / (1.0 + a0 / (std::f64::consts::PI * ar));
+    // 2.2 s of settling at 20 m/s is 147 semichords: Wagner's lag is below 2e-4 of the jump.
+    let last: f64 = rows.last().unwrap()[slope].parse().unwrap();
+    assert!(
+        (last - settled).abs() <= 1e-3 * settled,
+        "{last} vs {settled}"
+    );
+}
+
+/// The stub study with a structural stiffness varied as well: the cases that differ only in
+/// `wing.telescopic.gj` have the same force history, which runs once per duration.
+fn sharing_spec(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(shipped("study_stub")).unwrap();
+    let text = text
+        .replace(
+            "slope_from_alpha_pairs: true",
+            "slope_from_alpha_pairs: false",
+        )
+        .replace(
+            "    cfd.wing.alpha_deg: [2.0, 4.0]   # degrees\n",
+            "    wing.telescopic.gj: [6570.8, 8000.0]\n",
+        );
+    let p = dir.join("share.yaml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn cases_with_the_same_force_history_share_it() {
+    let d = scratch("study_share");
+    let spec = sharing_spec(d.path());
+    let work = d.path().join("w");
+    run_ok(&spec, &work, &["--jobs", "2"]);
+    let mut stores: Vec<PathBuf> = std::fs::read_dir(work.join("shared"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    stores.sort();
+    assert_eq!(stores.len(), 2, "one store per duration: {stores:?}");
+    for id in [
+        "duration-0.4_gj-6570.8",
+        "duration-0.4_gj-8000",
+        "duration-0.8_gj-6570.8",
+        "duration-0.8_gj-8000",
+    ] {
+        let case = work.join("cases").join(id);
+        let m = manifest(&case);
+        let fp = m["stages"]["forces"]["fingerprint"].as_str().unwrap();
+        let store = stores
+            .iter()
+            .find(|s| manifest(s)["stages"]["forces"]["fingerprint"] == fp)
+            .unwrap_or_else(|| panic!("{id}: no store with its forces"));
+        // The record is the store's: the stage ran there, once, at that time.
+        assert_eq!(
+            m["stages"]["forces"]["started"],
+            manifest(store)["stages"]["forces"]["started"]
+        );
+        let log = std::fs::read_to_string(case.join("run.log")).unwrap();
+        assert!(log.contains("forces: done, skipped"), "{id}: {log}");
+        assert!(log.contains("flutter: runs"), "{id}: {log}");
+        assert!(case.join("results/forces.csv").is_file());
+    }
+    // Run again: nothing runs anywhere.
+    let again = run_ok(&spec, &work, &[]);
+    assert!(again.contains("[study: 4/4 cases"), "{again}");
+    let st = pipeline(&[
+        "status",
+        spec.to_str().unwrap(),
+        "--work-dir",
+        work.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        text(&st.stdout).matches(": done\n").count(),
+        4,
+        "{}",
+        describe(&st)
+    );
+}
+
+/// `pipeline validate` on `text`: (success, stderr).
+fn validate(dir: &Path, text_: &str) -> (bool, String) {
+    let p = dir.join("bad.yaml");
+    std::fs::write(&p, text_).unwrap();
+    let o = pipeline(&["validate", p.to_str().unwrap()]);
+    (o.status.success(), text(&o.stderr))
+}
+
+#[test]
+fn a_mistyped_path_and_unequal_zipped_lists_are_located_errors() {
+    let d = scratch("study_bad");
+    let good = std::fs::read_to_string(shipped("study_stub")).unwrap();
+    let line_of = |t: &str, key: &str| t.lines().position(|l| l.contains(key)).unwrap() + 1;
+    let typo = good.replace("cfd.morph.duration:", "cfd.morph.duraton:");
+    let (ok, err) = validate(d.path(), &typo);
+    assert!(!ok);
+    let want = format!("bad.yaml:{}:", line_of(&typo, "cfd.morph.duraton"));
+    assert!(err.contains(&want), "{err}");
+    assert!(
+        err.contains("field `study.vary.cfd.morph.duraton`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("unknown field `duraton`, expected one of"),
+        "{err}"
+    );
+    assert!(
+        err.contains("`duration`"),
+        "the neighbours are named: {err}"
+    );
+    assert_eq!(err.lines().count(), 1, "one problem, reported once: {err}");
+
+    let zip = good
+        .replace("combine: product", "combine: zip")
+        .replace("alpha_deg: [2.0, 4.0]", "alpha_deg: [2.0, 4.0, 6.0]");
+    let (ok, err) = validate(d.path(), &zip);
+    assert!(!ok);
+    let want = format!("bad.yaml:{}:", line_of(&zip, "cfd.wing.alpha_deg: ["));
+    assert!(err.contains(&want), "{err}");
+    assert!(err.contains("needs lists of equal length"), "{err}");
+
+    // A value that is wrong for the schema is located at its list, naming the case.
+    let bad_value = good.replace("duration: [0.4, 0.8]", "duration: [0.4, -0.8]");
+    let (ok, err) = validate(d.path(), &bad_value);
+    assert!(!ok);
+    assert!(
+        err.contains("field `study.vary.cfd.morph.duration`: expected a positive number"),
+        "{err}"
+    );
+}
+
+/// A slower stub study (six durations, a fine speed sweep) so that a kill lands between
+/// cases.
+fn slow_spec(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(shipped("study_stub")).unwrap();
+    let text = text
+        .replace(
+            "slope_from_alpha_pairs: true",
+            "slope_from_alpha_pairs: false",
+        )
+        .replace("count: 400", "count: 6000")
+        .replace(
+            "cfd.morph.duration: [0.4, 0.8]",
+            "cfd.morph.duration: [0.2, 0.4, 0.5, 0.8, 1.0, 1.6]",
+        )
+        .replace("    cfd.wing.alpha_deg: [2.0, 4.0]   # degrees\n", "");
+    let p = dir.join("slow.yaml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The ids of the cases whose report is recorded done.
+fn finished(work: &Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(work.join("cases")) else {
+        return Vec::new();
+    };
+    let mut out: Vec<String> = entries
+        .flatten()
+        .filter(|e| {
+            std::fs::read_to_string(e.path().join("manifest.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .is_some_and(|m| m["stages"]["report"]["status"]["state"] == "done")
+        })
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn sigkill_mid_study_then_resume_recomputes_no_finished_case() {
+    let d = scratch("study_kill");
+    let spec = slow_spec(d.path());
+    let work = d.path().join("w");
+    let mut child = Command::new(BIN)
+        .args([
+            "run",
+            spec.to_str().unwrap(),
+            "--work-dir",
+            work.to_str().unwrap(),
+            "--jobs",
+            "1",
+        ])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while finished(&work).is_empty() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no case finished");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the study ended before the kill"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = finished(&work);
+    assert!(
+        done.len() < 6,
+        "every case finished before the kill: {done:?}"
+    );
+    let before: Vec<String> = done
+        .iter()
+        .map(|id| {
+            std::fs::read_to_string(work.join("cases").join(id).join("manifest.json")).unwrap()
+        })
+        .collect();
+    run_ok(&spec, &work, &[]);
+    assert_eq!(finished(&work).len(), 6);
+    for (id, m) in done.iter().zip(&before) {
+        let now =
+            std::fs::read_to_string(work.join("cases").join(id).join("manifest.json")).unwrap();
+        assert_eq!(&now, m, "{id}: a finished case was recomputed");
+    }
+    let (_, rows) = csv(&work.join("results/cases.csv"));
+    assert_eq!(rows.len(), 6);
+    assert!(
+        rows.iter().all(|r| r.contains(&"done".to_string())),
+        "{rows:?}"
+    );
+}
