@@ -27,7 +27,7 @@ pub const SHAREABLE: &[&str] = &[
 ];
 
 /// Files of a work directory that are never copied.
-const OWN: &[&str] = &[crate::engine::manifest::FILE, ".lock", ".seed"];
+const OWN: &[&str] = &[crate::engine::manifest::FILE, ".lock", "run.log"];
 
 /// Directories merged entry by entry instead of replaced.
 const MERGED: &[&str] = &["log", "results"];
@@ -201,7 +201,7 @@ fn copy_work(from: &Path, to: &Path) -> Result<(), ShareError> {
         let entry = entry.map_err(err(from, to))?;
         let name = entry.file_name();
         let Some(n) = name.to_str() else { continue };
-        if OWN.contains(&n) || n.ends_with(".tmp") {
+        if OWN.contains(&n) || n.ends_with(".tmp") || n.starts_with(".seed.") {
             continue;
         }
         let (src, dst) = (entry.path(), to.join(&name));

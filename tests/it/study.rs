@@ -384,3 +384,44 @@ fn sigkill_mid_study_then_resume_recomputes_no_finished_case() {
         "{rows:?}"
     );
 }
+
+#[test]
+fn smoke_study_meshes_and_initialises_once_with_openfoam() {
+    if !crate::util::have_openfoam() {
+        return;
+    }
+    let d = scratch("study_smoke");
+    let work = d.path().join("w");
+    run_ok(&shipped("study_smoke"), &work, &[]);
+    let stores: Vec<PathBuf> = std::fs::read_dir(work.join("shared"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(stores.len(), 1, "{stores:?}");
+    let store = manifest(&stores[0]);
+    let mut morphs = Vec::new();
+    for id in ["duration-0.02", "duration-0.04"] {
+        let case = work.join("cases").join(id);
+        let m = manifest(&case);
+        for stage in ["geometry", "mesh", "init"] {
+            // The store's record (its logs copied along): the stage ran once, there.
+            for key in ["fingerprint", "started", "seconds", "outputs"] {
+                assert_eq!(
+                    m["stages"][stage][key], store["stages"][stage][key],
+                    "{id} {stage}"
+                );
+            }
+        }
+        let log = std::fs::read_to_string(case.join("run.log")).unwrap();
+        assert!(
+            !log.contains("mesh: runs") && !log.contains("init: runs"),
+            "{id}: {log}"
+        );
+        assert!(log.contains("morph: runs"), "{id}: {log}");
+        morphs.push(m["stages"]["morph"]["fingerprint"].clone());
+    }
+    assert_ne!(morphs[0], morphs[1], "each case morphs on its own");
+    let (h, rows) = csv(&work.join("results/cases.csv"));
+    let status = col(&h, "status");
+    assert!(rows.iter().all(|r| r[status] == "done"), "{rows:?}");
+}
