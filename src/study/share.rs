@@ -125,7 +125,6 @@ pub fn plan(fps: &[Vec<(String, String)>], root: &Path) -> SharePlan {
             from = Some(index);
         }
         out.seed[i] = from;
-        let _ = i;
     }
     out
 }
@@ -292,8 +291,10 @@ mod tests {
         assert_eq!(p.seed, [Some(1), Some(1), Some(1), Some(0)]);
         assert_eq!(p.stores[0].dir, Path::new("s/mesh-m"));
         // Nothing in common: no stores.
-        let p = plan(&[c("x", "a"), c("y", "b")][..1], Path::new("s"));
+        let lone = |g: &str| chain(&[("geometry", g), ("flutter", g)]);
+        let p = plan(&[lone("a"), lone("b")], Path::new("s"));
         assert!(p.stores.is_empty());
+        assert_eq!(p.seed, [None, None]);
     }
 
     #[test]
