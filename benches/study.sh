@@ -3,7 +3,9 @@
 # used (issue 14: target within 5 %). The work is the sum of the recorded stage times that
 # really ran: every stage of the shared stores in <work>/shared/, and the stages of each case
 # in <work>/cases/ that were not copied from a store (a copied record is the store's, with
-# its start time).
+# its start time). Also printed: the longest chain (a case's stages, the shared ones
+# included, run one after the other), below which no schedule can go, and the wall time
+# against the larger of the two bounds.
 #
 # Usage: benches/study.sh [SPEC...]   (default: pipelines/study_stub.yaml and, when OpenFOAM
 #                                      is installed, pipelines/study_smoke.yaml; needs
@@ -34,14 +36,19 @@ stores = [records(d) for d in sorted((work / "shared").glob("*"))] if (work / "s
 copied = {(s, r["fingerprint"], r["started"]) for st in stores for s, r in st.items()}
 work_s = sum(r.get("seconds", 0.0) for st in stores for r in st.values())
 cases = sorted((work / "cases").glob("*"))
+chain = 0.0
 for c in cases:
-    for s, r in records(c).items():
+    recs = records(c)
+    chain = max(chain, sum(r.get("seconds", 0.0) for r in recs.values()))
+    for s, r in recs.items():
         if (s, r["fingerprint"], r["started"]) not in copied:
             work_s += r.get("seconds", 0.0)
 used = min(cores, len(cases))
 wall = end - start
 ideal = work_s / used
+bound = max(ideal, chain)
 print(f"{name}: {len(cases)} cases, {len(stores)} shared store(s); wall {wall:.2f} s, "
-      f"work after sharing {work_s:.2f} s on {used} core(s) = {ideal:.2f} s; ratio {wall / ideal:.3f}")
+      f"work after sharing {work_s:.2f} s on {used} core(s) = {ideal:.2f} s; ratio {wall / ideal:.3f}; "
+      f"longest chain {chain:.2f} s; wall / max(bounds) {wall / bound:.3f}")
 PY
 done
