@@ -191,6 +191,9 @@ impl StudyRun {
         let selected = self.selected(opts.case.as_deref())?;
         let _lock = WorkLock::acquire(&self.root)?;
         self.write_index()?;
+        if opts.case.is_none() {
+            self.remove_stale_stores()?;
+        }
         let (tasks, what) = self.tasks(&selected);
         let cancel = CancelToken::new();
         let _signals = if opts.catch_signals {
@@ -336,6 +339,25 @@ impl StudyRun {
             out.push_str(&format!("{}: {}\n", c.id, s.text()));
         }
         Ok(out)
+    }
+
+    /// Remove the stores in `<work>/shared/` that no case of the study needs any more (their
+    /// fingerprints changed), each under its own lock.
+    fn remove_stale_stores(&self) -> Result<(), StudyError> {
+        let Ok(entries) = std::fs::read_dir(self.root.join("shared")) else {
+            return Ok(());
+        };
+        for e in entries.flatten() {
+            let dir = e.path();
+            if self.share.stores.iter().any(|s| s.dir == dir) {
+                continue;
+            }
+            crate::engine::clean(&dir).map_err(|e| StudyError::Write {
+                path: dir.clone(),
+                source: std::io::Error::other(e.to_string()),
+            })?;
+        }
+        Ok(())
     }
 
     /// `<work>/study.json`: the cases, their values and directories.

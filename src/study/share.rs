@@ -329,6 +329,19 @@ mod tests {
         let r = &Manifest::load(&case).unwrap().stages["mesh"];
         assert_eq!(r.logs, [case.join("log/mesh/a.log")]);
         assert!(!seed(&store, &case, &ch, false).unwrap());
+        // Killed while copying: a half-made temporary and no record; seeding again repairs it.
+        let mut m = Manifest::load(&case).unwrap();
+        m.stages.clear();
+        m.save(&case).unwrap();
+        std::fs::remove_file(case.join("case/steady/faces")).unwrap();
+        std::fs::create_dir_all(case.join(".seed.case/half")).unwrap();
+        assert!(seed(&store, &case, &ch, false).unwrap());
+        assert_eq!(
+            std::fs::read_to_string(case.join("case/steady/faces")).unwrap(),
+            "f"
+        );
+        assert!(!case.join(".seed.case").exists());
+        assert!(has_chain(&case, &ch).unwrap());
         let e = seed(&store, &case, &chain(&[("init", "i")]), false).unwrap_err();
         assert!(e.to_string().contains("no completed `init`"), "{e}");
     }

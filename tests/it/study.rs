@@ -114,6 +114,25 @@ fn stub_study_combines_cases_and_alpha_pairs_match_the_lifting_line() {
     let paired = srows.iter().filter(|r| r[source] == "alpha_pair").count();
     assert_eq!(single, per_case.iter().sum::<usize>());
     assert_eq!(paired, per_case[0] + per_case[2], "one pair per duration");
+    // The same slope gives the same flutter speed: each pair row against its lower case's.
+    let (case, t, vf) = (
+        col(&sh, "case"),
+        col(&sh, "time_s"),
+        col(&sh, "flutter_speed_m_s"),
+    );
+    for p in srows.iter().filter(|r| r[source] == "alpha_pair") {
+        let s = srows
+            .iter()
+            .find(|r| r[source] == "single_angle" && r[case] == p[case] && r[t] == p[t])
+            .unwrap();
+        let (a, b): (f64, f64) = (p[vf].parse().unwrap(), s[vf].parse().unwrap());
+        assert!(
+            (a - b).abs() <= 1e-4 * b,
+            "{} t={}: {a} vs {b}",
+            p[case],
+            p[t]
+        );
+    }
     check_pair_slopes(&work);
     for f in [
         "report.html",
