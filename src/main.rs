@@ -164,7 +164,10 @@ fn main() -> ExitCode {
 fn exit_code(e: &anyhow::Error) -> u8 {
     let signal = e.chain().find_map(|c| match c.downcast_ref::<PlanError>() {
         Some(PlanError::Engine(EngineError::Cancelled { signal, .. })) => *signal,
-        _ => None,
+        _ => match c.downcast_ref::<pipeline::study::StudyError>() {
+            Some(pipeline::study::StudyError::Cancelled { signal }) => *signal,
+            _ => None,
+        },
     });
     signal.map_or(1, |s| u8::try_from(128 + s).unwrap_or(1))
 }
