@@ -180,14 +180,16 @@ fn pair(
         speed: s.speed,
         mean_chord: s.mean_chord,
     };
-    let flutter = analysis::flutter_vs_time(&setup.flutter, flow, &samples).map_err(|source| {
-        let (low, high) = ids();
-        CombineError::PairFlutter {
-            low,
-            high,
-            source: Box::new(source),
-        }
-    })?;
+    let flutter = analysis::flutter_vs_time(&setup.flutter, flow, &samples)
+        .map(|c| c.rows)
+        .map_err(|source| {
+            let (low, high) = ids();
+            CombineError::PairFlutter {
+                low,
+                high,
+                source: Box::new(source),
+            }
+        })?;
     let slopes = samples
         .iter()
         .zip(&b.slopes)
@@ -370,6 +372,7 @@ fn pairs_table(study: &StudyRun, pairs: &[PairResults]) -> Csv {
 
 fn phase(p: Phase) -> &'static str {
     match p {
+        Phase::Initial => "initial",
         Phase::Morph => "morph",
         Phase::Settle => "settle",
     }
