@@ -19,6 +19,7 @@ pub mod flutter_vs_time;
 pub mod forces;
 pub mod nastran;
 pub mod provenance;
+pub mod settle;
 pub mod slopes;
 pub mod summary;
 pub mod summary_json;
@@ -30,6 +31,7 @@ pub use file::{
 pub use flutter_vs_time::FlutterTimeRow;
 pub use forces::ForceRow;
 pub use provenance::Provenance;
+pub use settle::SettleOutcome;
 pub use slopes::SlopeRow;
 pub use summary::SummaryRow;
 pub use summary_json::{CrossingSummary, Summary, VariantSummary};

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{Checks, limits};
+use super::check::{Checks, limits, num};
 use crate::cfd::foam::MeshParams;
 use crate::cfd::foam::case::stretch_problem;
 use crate::cfd::geometry::{GeometryError, Naca4};
@@ -100,8 +100,79 @@ pub struct CfdMorphSpec {
     pub final_semi_span: f64,
     /// Morph duration, s (tip at constant speed).
     pub duration: f64,
-    /// Time simulated after the morph with the mesh held, s.
-    pub settle: f64,
+    /// Time simulated after the morph with the mesh held: a number of seconds (run to the
+    /// end), or `{max: s, until: {lift_change, over}}` (end when the lift has settled).
+    pub settle: SettleSpec,
+}
+
+/// The settle after the morph: at most `max` seconds, ended earlier when `until` holds.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SettleSpec {
+    /// Longest settle, s.
+    pub max: f64,
+    /// When the flow counts as settled (none: run `max` seconds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<SettleUntil>,
+}
+
+/// The settled criterion: the lift differs from its mean over the last `over` seconds by at
+/// most `lift_change` times the lift at the end of the morph.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SettleUntil {
+    /// Largest relative change of lift, a fraction of the lift at the end of the morph.
+    pub lift_change: f64,
+    /// Averaging window, s (a multiple of the time step, shorter than `max`).
+    pub over: f64,
+}
+
+/// The mapping form of `settle`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SettleMap {
+    max: f64,
+    #[serde(default)]
+    until: Option<SettleUntil>,
+}
+
+impl<'de> Deserialize<'de> for SettleSpec {
+    /// A number (seconds, no criterion) or `{max, until}`.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = SettleSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a settle time in seconds or {max: s, until: {lift_change, over}}")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<SettleSpec, E> {
+                Ok(SettleSpec::seconds(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<SettleSpec, E> {
+                Ok(SettleSpec::seconds(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<SettleSpec, E> {
+                Ok(SettleSpec::seconds(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<SettleSpec, A::Error> {
+                let m = SettleMap::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+                Ok(SettleSpec {
+                    max: m.max,
+                    until: m.until,
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl SettleSpec {
+    /// A settle of `max` seconds without a criterion.
+    pub fn seconds(max: f64) -> Self {
+        SettleSpec { max, until: None }
+    }
 }
 
 /// The free stream.
@@ -225,6 +296,7 @@ impl CfdSpec {
         );
         self.mesh.check(c);
         self.check_solver(c);
+        self.check_settle_until(c);
         if let Some(p) = &self.parallel {
             c.require(
                 (1..=4096).contains(&p.np),
@@ -285,7 +357,53 @@ impl CfdSpec {
             c.fail("cfd.morph.final_semi_span", why);
         }
         c.positive("cfd.morph.duration", m.duration);
-        c.positive("cfd.morph.settle", m.settle);
+        let field = if m.settle.until.is_some() {
+            "cfd.morph.settle.max"
+        } else {
+            "cfd.morph.settle"
+        };
+        c.positive(field, m.settle.max);
+    }
+
+    /// The settled criterion: a relative lift change in (0, 1) over a window that is a
+    /// multiple of the time step and shorter than the longest settle.
+    fn check_settle_until(&self, c: &mut Checks) {
+        let (s, dt) = (&self.morph.settle, self.solver.time_step);
+        let Some(u) = &s.until else {
+            return;
+        };
+        c.inside(
+            "cfd.morph.settle.until.lift_change",
+            u.lift_change,
+            0.0,
+            1.0,
+            "a relative change of lift",
+        );
+        if !c.positive("cfd.morph.settle.until.over", u.over) {
+            return;
+        }
+        if s.max.is_finite() && s.max > 0.0 {
+            c.require(
+                u.over < s.max,
+                "cfd.morph.settle.until.over",
+                format!(
+                    "expected a window shorter than `cfd.morph.settle.max` ({} s), found {} s",
+                    num(s.max),
+                    num(u.over)
+                ),
+            );
+        }
+        if dt.is_finite() && dt > 0.0 {
+            c.require(
+                divides(dt, u.over),
+                "cfd.morph.settle.until.over",
+                format!(
+                    "expected a multiple of `cfd.solver.time_step` ({} s), found {} s",
+                    num(dt),
+                    num(u.over)
+                ),
+            );
+        }
     }
 
     // The time step lands exactly on the end of the morph and of the settle; so do the writes.
@@ -300,7 +418,7 @@ impl CfdSpec {
         let wi_ok = c.positive("cfd.solver.write_interval", s.write_interval);
         let (dur_ok, settle_ok) = (
             m.duration.is_finite() && m.duration > 0.0,
-            m.settle.is_finite() && m.settle > 0.0,
+            m.settle.max.is_finite() && m.settle.max > 0.0,
         );
         if !(dt_ok && dur_ok && settle_ok) {
             return;
@@ -311,7 +429,7 @@ impl CfdSpec {
             "expected a time step that divides `cfd.morph.duration` (the morph must end exactly)",
         );
         c.require(
-            divides(s.time_step, m.settle),
+            divides(s.time_step, m.settle.max),
             "cfd.solver.time_step",
             "expected a time step that divides `cfd.morph.settle`",
         );

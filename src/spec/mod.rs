@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 pub use aero::{AeroModel, AeroSpec, LiftSlopeSpec, TheodorsenFunction};
 pub use cfd::{
     AeroBackend, CfdMorphSpec, CfdSolverSpec, CfdSpec, CfdWingSpec, FlowSpec, MeshPreset, MeshSpec,
-    ParallelSpec, SlopesSpec,
+    ParallelSpec, SettleSpec, SettleUntil, SlopesSpec,
 };
 pub use error::{SpecError, SpecErrors};
 pub use flight::{FlightSpec, FlutterSettingsSpec, MorphSpec};

@@ -145,6 +145,22 @@ pub fn has_nan_token(line: &str) -> bool {
         })
 }
 
+/// Whether a solver log (its end) shows a `runTimeControl` function object ending the run on
+/// its condition: v1912 prints `    average: <condition> condition satisfied`, then
+/// `    Stopping calculation` (and then writes the current time and ends).
+pub fn run_time_control_stopped(text: &str) -> bool {
+    let mut satisfied = false;
+    for line in text.lines() {
+        let l = line.trim();
+        if l.ends_with("condition satisfied") {
+            satisfied = true;
+        } else if satisfied && l == "Stopping calculation" {
+            return true;
+        }
+    }
+    false
+}
+
 /// The message of the last OpenFOAM fatal error in `text`: the `FOAM FATAL [IO] ERROR` line
 /// (without `-->`) joined with the lines after it up to the first blank line, e.g.
 /// `FOAM FATAL ERROR: cannot find file "0/p"`.
@@ -254,6 +270,15 @@ mod tests {
         assert!(quiet(
             "smoothSolver:  Solving for Ux, Initial residual = 0.2, Final residual = 1e-6, No Iterations 3"
         ));
+    }
+
+    #[test]
+    fn run_time_control_stop_lines() {
+        let stopped = "Time = 0.035\n\nrunTimeControl settled output:\n    average: liftSettled averages:\n        ClMean: 0.2, delta: 1e-05\n\n    average: liftSettled condition satisfied\n    Stopping calculation\n    Writing fields\n\nEnd\n";
+        assert!(run_time_control_stopped(stopped));
+        let not_met = "runTimeControl settled output:\n    average: liftSettled averages:\n    Conditions not met\n\nEnd\n";
+        assert!(!run_time_control_stopped(not_met));
+        assert!(!run_time_control_stopped("    Stopping calculation\n"));
     }
 
     #[test]

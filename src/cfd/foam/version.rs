@@ -69,6 +69,34 @@ pub struct Names {
     pub steady_algorithm: &'static str,
     /// dynamicMeshDict uses the `mover { type motionSolver; ... }` form (Foundation ≥ 10).
     pub mover_subdict: bool,
+    /// Who ends a settle on its criterion ([`SettleStopper::of`]).
+    pub settle_stopper: SettleStopper,
+}
+
+/// Who ends a settle when its criterion holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SettleStopper {
+    /// OpenFOAM itself: the `runTimeControl` function object with an `average` condition
+    /// (`windowType exact`) on forceCoeffs' `Cl`; the solver writes the current time, prints
+    /// `End` and exits 0. Verified on ESI v1912; later ESI releases keep the keywords.
+    RunTimeControl,
+    /// The program: the Foundation's releases have no `runTimeControl` (their `stopAt…`
+    /// function objects stop on clock time, a file or a step, not on a value), and ESI
+    /// releases before v1912 were not verified; the supervisor tests the criterion and sends
+    /// the stop signal.
+    Supervisor,
+}
+
+impl SettleStopper {
+    /// The stopper of a version: `runTimeControl` on ESI from v1912, the supervisor
+    /// otherwise.
+    pub fn of(version: &FoamVersion) -> Self {
+        match version.fork {
+            Fork::Esi if version.number >= 1912 => SettleStopper::RunTimeControl,
+            _ => SettleStopper::Supervisor,
+        }
+    }
 }
 
 impl FoamVersion {
@@ -147,6 +175,7 @@ impl FoamVersion {
             },
             steady_algorithm: if foam_run { "PIMPLE" } else { "SIMPLE" },
             mover_subdict: physical,
+            settle_stopper: SettleStopper::of(self),
         }
     }
 
@@ -376,6 +405,22 @@ mod tests {
         assert_eq!(f11.unsteady_solver.app, "foamRun");
         assert_eq!(f11.unsteady_solver.args, ["-solver", "incompressibleFluid"]);
         assert_eq!(f11.steady_algorithm, "PIMPLE");
+    }
+
+    #[test]
+    fn settle_stopper_by_version() {
+        let of = |s: &str| SettleStopper::of(&v(s));
+        assert_eq!(of("v1912"), SettleStopper::RunTimeControl);
+        assert_eq!(of("v2312"), SettleStopper::RunTimeControl);
+        assert_eq!(of("v1906"), SettleStopper::Supervisor);
+        assert_eq!(of("v1712"), SettleStopper::Supervisor);
+        for foundation in ["5", "8", "11", "13"] {
+            assert_eq!(of(foundation), SettleStopper::Supervisor, "{foundation}");
+        }
+        assert_eq!(
+            v("v1912").names().settle_stopper,
+            SettleStopper::RunTimeControl
+        );
     }
 
     #[test]

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::cfd::foam::{CaseParams, MeshParams};
 use crate::cfd::forces::stub::StubConfig;
 use crate::cfd::geometry::WingGeometry;
+use crate::cfd::settle::SettleCriterion;
 use crate::cfd::slopes::{EvalTimes, SlopeConfig};
 use crate::physics::morph::MorphSchedule;
 use crate::pipeline::model::THIN_AIRFOIL_SLOPE;
@@ -69,8 +70,11 @@ pub struct MorphInputs {
     pub final_semi_span: f64,
     /// Morph duration, s.
     pub duration: f64,
-    /// Time simulated after the morph, s.
+    /// Longest time simulated after the morph, s.
     pub settle: f64,
+    /// End the settle earlier when the lift has settled (absent: run `settle` seconds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<SettleCriterion>,
 }
 
 /// `cfd.flow` resolved.
@@ -219,7 +223,11 @@ impl CfdInputs {
             morph: MorphInputs {
                 final_semi_span: cfd.morph.final_semi_span,
                 duration: cfd.morph.duration,
-                settle: cfd.morph.settle,
+                settle: cfd.morph.settle.max,
+                until: cfd.morph.settle.until.map(|u| SettleCriterion {
+                    lift_change: u.lift_change,
+                    over: u.over,
+                }),
             },
             flow: FlowInputs {
                 speed: cfd.flow.speed,
@@ -273,6 +281,7 @@ impl CfdInputs {
             span_end: self.morph.final_semi_span,
             morph_time: self.morph.duration,
             settle_time: self.morph.settle,
+            settle_until: self.morph.until,
             speed: self.flow.speed,
             density: self.flow.density,
             nu: self.flow.viscosity,

@@ -20,7 +20,7 @@ use crate::pipeline::setup::CfdSetup;
 use crate::results::ForceRow;
 use crate::spec::AeroBackend;
 
-use super::{Env, failed, inputs_under};
+use super::{Env, SolveOutput, failed, inputs_under};
 
 /// The `forces` stage.
 pub struct Forces<'a> {
@@ -124,11 +124,11 @@ impl Stage for Forces<'_> {
             },
         )
     }
-    fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let cfd = self.env.cfd()?;
         // Read what the run needs (up to its end time, bounded per file), then check that
         // every phase is covered without a gap.
-        let run = run_times(cfd);
+        let run = reached_times(cfd, ctx)?;
         let sourced = self.source()?.read(&run.query()).map_err(failed)?;
         run.check(&sourced.history).map_err(failed)?;
         if let Origin::Canned {
@@ -171,6 +171,20 @@ fn run_times(cfd: &CfdSetup) -> RunTimes {
         settle: m.settle,
         time_step: cfd.inputs.solver.time_step,
     }
+}
+
+/// The times the run simulated: those of the spec, but a settle that ended on its
+/// criterion ends at the time it reached (the settle stage's outputs say when).
+fn reached_times(cfd: &CfdSetup, ctx: &StageContext) -> Result<RunTimes, StageError> {
+    let mut run = run_times(cfd);
+    if cfd.backend != AeroBackend::Openfoam {
+        return Ok(run);
+    }
+    let settle: SolveOutput = ctx.upstream("settle")?;
+    if let Some(s) = settle.settle.filter(|s| s.criterion_met) {
+        run.settle = s.end_time_s - run.duration;
+    }
+    Ok(run)
 }
 
 /// Content hash of a recording directory (relative file names and their bytes; symbolic

@@ -9,10 +9,13 @@ use serde_json::Value;
 
 use crate::cfd::foam::case::{self as foamcase, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS};
 use crate::cfd::foam::log::FoamLog;
+use crate::cfd::foam::version::SettleStopper;
 use crate::cfd::foam::{FoamCommand, Stage as FoamStage};
+use crate::cfd::settle::SettleCriterion;
 use crate::engine::runner::Job;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::pipeline::setup::cfd::{Execution, FlowInputs, SolverInputs};
+use crate::results::SettleOutcome;
 
 use super::{Env, failed, inputs_under, remove_dir};
 
@@ -60,7 +63,16 @@ struct MorphSpan {
 
 #[derive(Serialize)]
 struct SettleTime {
-    settle: f64,
+    settle: SettleInput,
+}
+
+/// `cfd.morph.settle` as the spec gives it: seconds (so a settle without a criterion keeps
+/// its fingerprint), or the longest settle and its criterion.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum SettleInput {
+    Seconds(f64),
+    Until { max: f64, until: SettleCriterion },
 }
 
 /// What a solver stage produced.
@@ -70,6 +82,9 @@ pub struct SolveOutput {
     pub end_time: Option<f64>,
     /// Whether the stage continued an interrupted attempt.
     pub resumed: bool,
+    /// How the settle ended (the settle stage only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<SettleOutcome>,
 }
 
 impl Solve<'_> {
@@ -139,7 +154,13 @@ impl Stage for Solve<'_> {
             },
             _ => Inputs::Settle {
                 morph: SettleTime {
-                    settle: i.morph.settle,
+                    settle: match i.morph.until {
+                        None => SettleInput::Seconds(i.morph.settle),
+                        Some(until) => SettleInput::Until {
+                            max: i.morph.settle,
+                            until,
+                        },
+                    },
                 },
                 solver: &i.solver,
                 execution: e,
@@ -197,10 +218,12 @@ impl Stage for Solve<'_> {
             let span = is_solver.then_some((start, end));
             let f = run_foam(&self.env, ctx, &cmd, span)?;
             if is_solver {
-                last = f.last_time;
+                last = Some(f);
             }
         }
-        let reached = self.reached(ctx.name, dir, fields, end, last)?;
+        let stopped_on_criterion = last.as_ref().is_some_and(stopped_by_run_time_control);
+        let last_time = last.and_then(|f| f.last_time);
+        let reached = self.reached(ctx.name, dir, fields, end, last_time, stopped_on_criterion)?;
         let files: Vec<PathBuf> = reached
             .and_then(|t| {
                 foamcase::time_dirs(dir)
@@ -211,9 +234,17 @@ impl Stage for Solve<'_> {
             .map(|(_, n)| dir.join(n))
             .into_iter()
             .collect();
+        let settle = match (self.stage, reached) {
+            (FoamStage::Settle, Some(t)) => Some(settle_outcome(case, t, stopped_on_criterion)?),
+            _ => None,
+        };
+        if let Some(s) = &settle {
+            eprintln!("{}: {}", ctx.name, s.describe());
+        }
         let out = SolveOutput {
             end_time: reached,
             resumed: resuming,
+            settle,
         };
         Ok(Outputs::of(&out)?.with_files(files))
     }
@@ -221,8 +252,8 @@ impl Stage for Solve<'_> {
 
 impl Solve<'_> {
     /// The latest complete time after the solver ended, which must be the end time (the
-    /// steady init may converge before its last iteration); `last` is the solver's last
-    /// logged time, for the message.
+    /// steady init may converge before its last iteration, the settle may end on its
+    /// criterion: `settled`); `last` is the solver's last logged time, for the message.
     fn reached(
         &self,
         name: &str,
@@ -230,13 +261,19 @@ impl Solve<'_> {
         fields: &[&str],
         end: f64,
         last: Option<f64>,
+        settled: bool,
     ) -> Result<Option<f64>, StageError> {
         let reached = foamcase::latest_complete_time(dir, fields)
             .map_err(failed)?
             .map(|(t, _)| t);
-        let converged_early = self.stage == FoamStage::Init && reached.is_some_and(|t| t < end);
+        let early = match self.stage {
+            FoamStage::Init => true,
+            FoamStage::Settle => settled,
+            _ => false,
+        };
+        let ended_early = early && reached.is_some_and(|t| t < end);
         match reached {
-            Some(t) if t >= end - 1e-9 * end.max(1.0) || converged_early => Ok(reached),
+            Some(t) if t >= end - 1e-9 * end.max(1.0) || ended_early => Ok(reached),
             other => Err(StageError::Failed(format!(
                 "{name}: the solver ended at t = {} without reaching the end time {end} (last complete time {:?})",
                 last.map_or("?".into(), |t| t.to_string()),
@@ -259,6 +296,45 @@ impl Solve<'_> {
                 .map(|_| ())
                 .map_err(failed),
         }
+    }
+}
+
+/// Whether the solver's log shows runTimeControl ending the run on its condition.
+fn stopped_by_run_time_control(f: &crate::engine::runner::Finished) -> bool {
+    crate::engine::runner::log::tail(&f.log, 200)
+        .is_ok_and(|tail| crate::cfd::foam::log::run_time_control_stopped(&tail))
+}
+
+/// How the settle ended at `reached`: the criterion, whether it was met, the time saved.
+fn settle_outcome(
+    case: &foamcase::Case,
+    reached: f64,
+    met: bool,
+) -> Result<SettleOutcome, StageError> {
+    let p = &case.params;
+    let max_end = p.morph_time + p.settle_time;
+    let steps_saved = ((max_end - reached) / p.delta_t).round().max(0.0);
+    let saved = (steps_saved * p.delta_t * 1e12).round() / 1e12;
+    let stop = case.settle_stop().map_err(failed)?;
+    Ok(SettleOutcome {
+        max_end_time_s: max_end,
+        end_time_s: reached,
+        lift_change: p.settle_until.map(|u| u.lift_change),
+        over_s: p.settle_until.map(|u| u.over),
+        criterion_met: met,
+        stopper: p
+            .settle_until
+            .map(|_| stopper_name(case.names.settle_stopper).into()),
+        saved_s: saved,
+        cl_morph_end: stop.map(|s| s.cl_morph_end),
+        cl_tolerance: stop.map(|s| s.tolerance),
+    })
+}
+
+fn stopper_name(s: SettleStopper) -> &'static str {
+    match s {
+        SettleStopper::RunTimeControl => "run_time_control",
+        SettleStopper::Supervisor => "supervisor",
     }
 }
 

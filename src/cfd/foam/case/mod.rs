@@ -18,6 +18,7 @@
 //! - [`resume`]: the time a restart starts from, and removing what lies beyond it;
 //! - [`complete`]: whether a field file was completely written;
 //! - [`check_mesh`]: the checkMesh verdict from its log;
+//! - [`settle_stop`]: the settle's `runTimeControl` entry (its end on a criterion);
 //! - [`script`]: the archived dictionaries of each stage and `commands.sh`, the chain by hand.
 
 pub mod check_mesh;
@@ -30,6 +31,7 @@ pub mod layout;
 pub mod params;
 pub mod resume;
 pub mod script;
+pub mod settle_stop;
 pub mod steps;
 
 use std::path::Path;
@@ -47,6 +49,7 @@ pub use error::CaseError;
 pub use layout::{Layout, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS, processor_dirs};
 pub use params::{CaseParams, MeshParams, stretch_problem};
 pub use resume::{latest_complete_time, remove_times_after, rewind_to_latest_complete};
+pub use settle_stop::SettleStop;
 pub use steps::FileStep;
 
 /// The stages that touch OpenFOAM.

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::CaseError;
 use crate::cfd::foam::format as f;
 use crate::cfd::geometry::WingGeometry;
+use crate::cfd::settle::SettleCriterion;
 use crate::physics::morph::MorphSchedule;
 
 /// Mesh resolution and domain.
@@ -50,8 +51,11 @@ pub struct CaseParams {
     pub span_end: f64,
     /// Morph duration, s.
     pub morph_time: f64,
-    /// Settle duration after the morph, s.
+    /// Longest settle after the morph, s.
     pub settle_time: f64,
+    /// End the settle earlier when the lift has settled (none: run `settle_time`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_until: Option<SettleCriterion>,
     /// Free-stream speed along +x, m/s.
     pub speed: f64,
     /// Air density, kg/m³.
@@ -122,6 +126,7 @@ impl CaseParams {
             span_end: 2.0,
             morph_time: 0.8,
             settle_time: 2.2,
+            settle_until: None,
             speed: 20.0,
             density: 1.225,
             nu: 1.5e-5,

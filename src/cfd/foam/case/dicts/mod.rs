@@ -12,6 +12,7 @@ mod solver;
 
 use std::path::{Path, PathBuf};
 
+use super::settle_stop::SettleStop;
 use super::{Case, CaseError, Stage};
 
 impl Case {
@@ -36,7 +37,7 @@ impl Case {
                     self.features()?,
                 ));
                 out.push((s.join("system/snappyHexMeshDict"), self.snappy()?));
-                out.extend(self.common(s, true, self.params.steady_iterations as f64)?);
+                out.extend(self.common(s, true, self.params.steady_iterations as f64, None)?);
                 out.push((s.join("steady.foam"), String::new()));
             }
             Stage::Init => {
@@ -52,7 +53,11 @@ impl Case {
                 } else {
                     self.params.morph_time + self.params.settle_time
                 };
-                out.extend(self.common(u, false, end)?);
+                let stop = match stage {
+                    Stage::Settle => self.settle_stop()?,
+                    _ => None,
+                };
+                out.extend(self.common(u, false, end, stop.as_ref())?);
                 out.push((
                     u.join("constant/dynamicMeshDict"),
                     self.dynamic_mesh(stage == Stage::Morph)?,
@@ -63,15 +68,20 @@ impl Case {
         Ok(out)
     }
 
-    /// system/{controlDict,fvSchemes,fvSolution,decomposeParDict} and constant properties.
+    /// system/{controlDict,fvSchemes,fvSolution,decomposeParDict} and constant properties;
+    /// `stop`: the settle's end on its criterion.
     fn common(
         &self,
         dir: &Path,
         steady: bool,
         end: f64,
+        stop: Option<&SettleStop>,
     ) -> Result<Vec<(PathBuf, String)>, CaseError> {
         Ok(vec![
-            (dir.join("system/controlDict"), self.control(steady, end)?),
+            (
+                dir.join("system/controlDict"),
+                self.control(steady, end, stop)?,
+            ),
             (dir.join("system/fvSchemes"), self.schemes(steady)?),
             (dir.join("system/fvSolution"), self.solution(steady)?),
             (dir.join("system/decomposeParDict"), self.decompose()?),

@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 
+use super::super::settle_stop::SettleStop;
 use super::super::{Case, CaseError, TIP, WING};
 use crate::cfd::foam::format::{self as f, Fv};
 use crate::cfd::foam::render::render;
@@ -15,6 +16,24 @@ struct Timing {
     delta_t: Fv,
     write_control: Fv,
     write_interval: Fv,
+}
+
+/// The `runTimeControl` entry of the settle.
+#[derive(Serialize)]
+struct StopCtx {
+    tolerance: Fv,
+    window: Fv,
+    start_up: Fv,
+}
+
+impl StopCtx {
+    fn of(s: &SettleStop) -> Result<Self, CaseError> {
+        Ok(StopCtx {
+            tolerance: f::positive(s.tolerance, "cfd.morph.settle.until.lift_change")?,
+            window: f::positive(s.window, "cfd.morph.settle.until.over")?,
+            start_up: f::integer(s.start_up),
+        })
+    }
 }
 
 impl Case {
@@ -32,7 +51,12 @@ impl Case {
         Ok(render("decomposeParDict", &ctx)?)
     }
 
-    pub(super) fn control(&self, steady: bool, end: f64) -> Result<String, CaseError> {
+    pub(super) fn control(
+        &self,
+        steady: bool,
+        end: f64,
+        stop: Option<&SettleStop>,
+    ) -> Result<String, CaseError> {
         let p = &self.params;
         #[derive(Serialize)]
         struct Ctx {
@@ -51,6 +75,7 @@ impl Case {
             speed: Fv,
             lref: Fv,
             aref: Fv,
+            settle_stop: Option<StopCtx>,
         }
         let call = if steady {
             &self.names.steady_solver
@@ -84,6 +109,7 @@ impl Case {
             speed: f::positive(p.speed, "cfd.flow.speed")?,
             lref: f::positive(c, "geometry.chord")?,
             aref: f::positive(p.geometry.planform_area(), "geometry.area")?,
+            settle_stop: stop.map(StopCtx::of).transpose()?,
         };
         Ok(render("controlDict", &ctx)?)
     }
