@@ -561,3 +561,37 @@ impl SlopesSpec {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::Spec;
+    use std::path::Path;
+
+    /// The settle of the shipped paper pipeline with its `settle: 2.2` replaced by `settle`.
+    fn settle_of(settle: &str) -> SettleSpec {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/span_extension.yaml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("settle: 2.2}"));
+        let text = text.replace("settle: 2.2}", &format!("settle: {settle}}}"));
+        let spec = Spec::parse(&text, &path).unwrap();
+        spec.cfd.unwrap().morph.settle
+    }
+
+    #[test]
+    fn settle_is_seconds_or_a_maximum_with_a_criterion() {
+        assert_eq!(settle_of("2.2"), SettleSpec::seconds(2.2));
+        assert_eq!(settle_of("2"), SettleSpec::seconds(2.0));
+        assert_eq!(settle_of("{max: 2.2}"), SettleSpec::seconds(2.2));
+        assert_eq!(
+            settle_of("{max: 2.2, until: {lift_change: 1.0e-3, over: 0.2}}"),
+            SettleSpec {
+                max: 2.2,
+                until: Some(SettleUntil {
+                    lift_change: 1e-3,
+                    over: 0.2
+                })
+            }
+        );
+    }
+}

@@ -86,6 +86,14 @@ impl Case {
     /// Validate the parameters and size the domain.
     pub fn new(params: CaseParams, names: Names, work: &Path) -> Result<Self, CaseError> {
         params.validate()?;
+        if params.settle_until.is_some()
+            && names.settle_stopper != super::version::SettleStopper::RunTimeControl
+        {
+            return Err(CaseError::Invalid {
+                field: "cfd.morph.settle.until",
+                message: "this OpenFOAM has no runTimeControl function object (ESI v1912 or later has it), and the program's own stop on the criterion is not built yet: give `cfd.morph.settle` as seconds".into(),
+            });
+        }
         let domain = domain(&params)?;
         Ok(Self {
             params,
@@ -100,6 +108,20 @@ impl Case {
 pub(crate) mod tests {
     use super::*;
     use crate::cfd::foam::version::FoamVersion;
+    use crate::cfd::settle::SettleCriterion;
+
+    #[test]
+    fn a_settle_criterion_needs_a_version_that_can_end_on_it() {
+        let mut p = CaseParams::smoke();
+        p.settle_until = Some(SettleCriterion {
+            lift_change: 1e-3,
+            over: 0.005,
+        });
+        assert!(case(p.clone()).is_ok());
+        let names = FoamVersion::parse("11").unwrap().names();
+        let e = Case::new(p, names, Path::new("runs/x")).unwrap_err();
+        assert!(e.to_string().starts_with("cfd.morph.settle.until: "), "{e}");
+    }
 
     /// A v1912 case in `runs/x` (nothing is written).
     pub(crate) fn case(p: CaseParams) -> Result<Case, CaseError> {

@@ -75,3 +75,78 @@ impl Case {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cfd::foam::CaseParams;
+    use crate::cfd::foam::Stage;
+    use crate::cfd::foam::version::FoamVersion;
+    use crate::cfd::settle::SettleCriterion;
+
+    /// A v1912 smoke case in `dir` whose morph wrote a lift of `fz` N at its end.
+    fn case_with_morph_end_lift(dir: &std::path::Path, fz: f64) -> Case {
+        let mut p = CaseParams::smoke();
+        p.settle_until = Some(SettleCriterion {
+            lift_change: 1e-3,
+            over: 0.005,
+        });
+        let names = FoamVersion::parse("v1912").unwrap().names();
+        let c = Case::new(p, names, dir).unwrap();
+        let fo = c.layout.unsteady.join("postProcessing/forces/0");
+        std::fs::create_dir_all(&fo).unwrap();
+        let row = |t: f64, z: f64| format!("{t}\t(11.4 1.07 {z})\t(10 1 {z})\t(1.4 0 0)\n");
+        let text = "# Force\n# CofR : (0.15 0 0)\n#\n# Time\t(total_x total_y total_z)\t(pressure_x pressure_y pressure_z)\t(viscous_x viscous_y viscous_z)\n".to_string()
+            + &row(0.019, 67.8)
+            + &row(0.02, fz);
+        std::fs::write(fo.join("force.dat"), text).unwrap();
+        c
+    }
+
+    #[test]
+    fn the_settle_control_dict_ends_on_the_criterion_last() {
+        let d = tempfile::tempdir().unwrap();
+        let c = case_with_morph_end_lift(d.path(), 67.9078);
+        let stop = c.settle_stop().unwrap().unwrap();
+        // Cl(T) = L/(½ρU²·A_ref), A_ref = 1.5 m × 0.6 m, q = ½·1.225·20² = 245 Pa.
+        let cl = 67.9078 / (245.0 * 0.9);
+        assert!((stop.cl_morph_end - cl).abs() < 1e-12 * cl);
+        assert!((stop.tolerance - 1e-3 * cl).abs() < 1e-15);
+        assert!((stop.window - 0.0055).abs() < 1e-15);
+        assert_eq!(stop.start_up, 2);
+        let files = c.files(Stage::Settle).unwrap();
+        let (_, cd) = files
+            .iter()
+            .find(|(p, _)| p.ends_with("system/controlDict"))
+            .unwrap();
+        for line in [
+            "type            runTimeControl;",
+            "windowType      exact;",
+            "nIterStartUp    2;",
+            "window          0.0055;",
+            "fields          (Cl);",
+            "functionObject  forceCoeffs;",
+        ] {
+            assert!(cd.contains(line), "{line} missing:\n{cd}");
+        }
+        assert!(cd.find("type            forceCoeffs;") < cd.find("runTimeControl"));
+        // The morph runs to its end.
+        let morph = c.files(Stage::Morph).unwrap();
+        assert!(!morph.iter().any(|(_, t)| t.contains("runTimeControl")));
+    }
+
+    #[test]
+    fn without_the_morph_end_the_settle_cannot_be_written() {
+        let d = tempfile::tempdir().unwrap();
+        let c = case_with_morph_end_lift(d.path(), 67.9);
+        let dat = c.layout.unsteady.join("postProcessing/forces/0/force.dat");
+        let text = std::fs::read_to_string(&dat).unwrap();
+        let cut = text.rfind("0.02\t").unwrap();
+        std::fs::write(&dat, &text[..cut]).unwrap();
+        let e = c.settle_stop().unwrap_err().to_string();
+        assert!(
+            e.starts_with("cfd.morph.settle.until: the lift at the end of the morph"),
+            "{e}"
+        );
+    }
+}
