@@ -325,6 +325,7 @@ pub fn write<S: Serialize>(
         provenance: Some(provenance.clone()),
         spec: inputs,
         variants,
+        settle: None,
     };
     crate::results::write_json(&written.summary_json, &summary)?;
     Ok(written)

@@ -1,4 +1,5 @@
-//! `summary.json`: the machine-readable summary of an analytical run.
+//! `summary.json`: the machine-readable summary of a run (analytical: every state; CFD: the
+//! flutter speed at the first evaluation time of each variant, and how the settle ended).
 
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +23,9 @@ pub struct Summary<S = serde_json::Value> {
     pub spec: S,
     /// Per variant: the baseline and the per-state summary.
     pub variants: Vec<VariantSummary>,
+    /// How the settle after the morph ended (CFD runs with the `openfoam` backend).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<super::SettleOutcome>,
 }
 
 impl<S> Summary<S> {
@@ -108,6 +112,7 @@ mod tests {
                 crossings: vec![],
                 warnings: vec!["w".into()],
             }],
+            settle: None,
         };
         crate::results::write_json(&path, &summary).unwrap();
         let back: Summary = crate::results::read_json(&path).unwrap();

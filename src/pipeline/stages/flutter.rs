@@ -9,7 +9,7 @@ use crate::cfd::slopes::SlopeConfig;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::pipeline::analysis::{self, CfdFlow};
 use crate::pipeline::setup::FlutterSetup;
-use crate::results::{FlutterTimeRow, SlopeRow};
+use crate::results::{FlutterTimeRow, SlopeRow, Summary, VariantSummary};
 
 use super::provenance::provenance;
 use super::{Env, failed, inputs_under};
@@ -131,7 +131,7 @@ impl Stage for Coupled<'_> {
         };
         serde_json::to_value(&i).unwrap_or(Value::Null)
     }
-    fn run(&self, _ctx: &StageContext) -> Result<Outputs, StageError> {
+    fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let cfd = self.env.cfd()?;
         let dir = self.env.results_dir();
         let slopes: Vec<SlopeRow> = crate::results::read_rows(&dir).map_err(failed)?;
@@ -148,14 +148,55 @@ impl Stage for Coupled<'_> {
         let solve_seconds = t0.elapsed().as_secs_f64();
         let path = crate::results::write_rows(&dir, &rows).map_err(failed)?;
         let first_t = rows.first().map(|r| r.time_s);
-        let first = rows.iter().filter(|r| Some(r.time_s) == first_t);
+        let first: Vec<&FlutterTimeRow> =
+            rows.iter().filter(|r| Some(r.time_s) == first_t).collect();
+        let summary = self.write_summary(ctx, &first)?;
         let out = FlutterOutput {
             solve_seconds,
             rows: rows.len(),
             baseline: first
+                .iter()
                 .map(|r| Baseline::new(&r.variant, r.flutter_speed_cfd_m_s))
                 .collect(),
         };
-        Ok(Outputs::of(&out)?.with_files([path]))
+        Ok(Outputs::of(&out)?.with_files([path, summary]))
+    }
+}
+
+impl Coupled<'_> {
+    /// `summary.json` of a CFD run: per variant the flutter speed (CFD slope) and the slope
+    /// at the first evaluation time, and how the settle ended.
+    fn write_summary(
+        &self,
+        ctx: &StageContext,
+        first: &[&FlutterTimeRow],
+    ) -> Result<std::path::PathBuf, StageError> {
+        let variants = first
+            .iter()
+            .map(|r| VariantSummary {
+                name: r.variant.clone(),
+                baseline_flutter_speed_m_s: r.flutter_speed_cfd_m_s,
+                baseline_natural_frequencies_hz: Vec::new(),
+                baseline_lift_slope: Some(r.cfd_slope_per_rad),
+                states: Vec::new(),
+                crossings: Vec::new(),
+                warnings: Vec::new(),
+            })
+            .collect();
+        let settle = ctx
+            .upstream::<super::SolveOutput>("settle")
+            .ok()
+            .and_then(|s| s.settle);
+        let summary = Summary {
+            pipeline: self.env.setup.name.clone(),
+            program_version: crate::build::identity(),
+            provenance: Some(provenance(&self.env, ctx)),
+            spec: self.inputs(),
+            variants,
+            settle,
+        };
+        let path = self.env.results_dir().join(Summary::<()>::FILE);
+        crate::results::write_json(&path, &summary).map_err(failed)?;
+        Ok(path)
     }
 }

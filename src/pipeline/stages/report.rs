@@ -64,11 +64,20 @@ impl<'a> Report<'a> {
             Some((AeroBackend::Stub, _)) => "stub (synthetic lift)".into(),
             _ => "CFD".into(),
         };
+        let mut lines = provenance(&self.env, ctx).lines();
+        // How the settle ended: at its maximum, or earlier on its criterion.
+        if let Some(s) = ctx
+            .upstream::<super::SolveOutput>("settle")
+            .ok()
+            .and_then(|s| s.settle)
+        {
+            lines.push(("settle".into(), s.describe()));
+        }
         RunInfo {
             description: setup.description.as_deref(),
             slope_source,
             mode_names: mode_names(setup),
-            provenance: provenance(&self.env, ctx).lines(),
+            provenance: lines,
             units,
             ..RunInfo::new(&setup.name)
         }
