@@ -1205,3 +1205,121 @@ fn commands_sh_redoes_the_chain_by_hand() {
     eprintln!("commands.sh vs pipeline: lift differs by at most {worst:.2e} relative");
     assert!(worst < 1e-6, "lift differs by {worst:.2e} relative");
 }
+
+// ---- settle until settled (issue 13 item 1) -----------------------------------------------
+
+/// The smoke settle (0.02 s after a 0.02 s morph, 1 ms steps) with a criterion that its lift
+/// meets before the maximum: on the reference run the lift differs from its mean over the last
+/// 5 steps by 1.4e-3 of the morph-end lift at t = 0.030 s and by 2.4e-4 at 0.031 s, so
+/// `lift_change` 1e-3 over 0.005 s is met at 0.031 s with margins of 40 % and 4× on either side.
+const SETTLE_UNTIL: &str = "settle: {max: 0.02, until: {lift_change: 1.0e-3, over: 0.005}}}";
+
+/// The settle stage's `settle` outputs of a work directory.
+fn settle_outcome(work: &Path) -> serde_json::Value {
+    manifest(work)["stages"]["settle"]["outputs"]["settle"].clone()
+}
+
+/// Time and lift of the settle rows of `forces.csv`.
+fn settle_lift(work: &Path) -> (Vec<f64>, Vec<f64>) {
+    read_csv(&work.join("results/forces.csv"))
+        .iter()
+        .filter(|r| r["phase"] == "settle")
+        .map(|r| (num(r, "time_s"), num(r, "lift_n")))
+        .unzip()
+}
+
+/// With `settle: {max, until}` OpenFOAM's runTimeControl ends the settle when the lift has
+/// settled: only the settle and what follows rerun on the reference's mesh and morph; the end
+/// reached is the first time the program's own test of the criterion holds on the
+/// uninterrupted run's lift (a cross-check of v1912's `average` condition against
+/// `cfd::settle::settled_at`); the lift up to it equals the uninterrupted run's (same solver,
+/// same steps); the outcome is in the manifest and `summary.json`; the flutter evaluation times
+/// stop at it; a rerun recomputes nothing.
+#[test]
+fn settle_ends_when_the_lift_has_settled() {
+    if !have_openfoam() {
+        return;
+    }
+    let r = reference();
+    let d = scratch("settle_until");
+    let work = reference_copy(d.path());
+    let spec = spec_copy(
+        d.path(),
+        "smoke_settled.yaml",
+        &[("settle: 0.02}", SETTLE_UNTIL)],
+    );
+    let o = run(&spec, &work, &[]);
+    assert_ok(&o, "the run with a settle criterion");
+    let err = text(&o.stderr);
+    for s in ["geometry", "mesh", "init", "morph"] {
+        assert_eq!(
+            stage_lines(&err, s),
+            vec![format!("{s}: done, skipped").as_str()]
+        );
+    }
+    assert!(
+        stage_lines(&err, "settle")[0].contains("cfd.morph.settle.until.lift_change added"),
+        "{err}"
+    );
+
+    // The end reached, against the criterion applied to the uninterrupted history.
+    let s = settle_outcome(&work);
+    let (max_end, end) = (0.04, s["end_time_s"].as_f64().unwrap());
+    assert_eq!(s["criterion_met"], true, "{s}");
+    assert_eq!(s["stopper"], "run_time_control");
+    assert_eq!(s["max_end_time_s"].as_f64(), Some(max_end));
+    assert!(end < max_end - 0.001, "ended at {end}");
+    assert!(
+        (s["saved_s"].as_f64().unwrap() - (max_end - end)).abs() < 1e-12,
+        "{s}"
+    );
+    let (t_ref, lift_ref) = settle_lift(&r.work);
+    let forces_ref = read_csv(&r.work.join("results/forces.csv"));
+    let morph_end = forces_ref.iter().rfind(|r| r["phase"] == "morph").unwrap();
+    let tolerance = 1e-3 * num(morph_end, "lift_n").abs();
+    let expected = pipeline::cfd::settle::settled_at(&t_ref, &lift_ref, 5, tolerance);
+    assert_eq!(expected, Some(end), "runTimeControl ended at {end}");
+
+    // Same solver, same steps: the lift up to the end reached is the uninterrupted run's.
+    let (t, lift) = settle_lift(&work);
+    assert_eq!(
+        t.last().copied(),
+        Some(end),
+        "forces.csv ends at the end reached"
+    );
+    for (i, (ti, li)) in t.iter().zip(&lift).enumerate() {
+        assert!((ti - t_ref[i]).abs() < 1e-12);
+        let rel = (li - lift_ref[i]).abs() / lift_ref[i].abs();
+        assert!(
+            rel < 1e-8,
+            "lift at t = {ti}: {li} vs {} ({rel:.1e})",
+            lift_ref[i]
+        );
+    }
+
+    // summary.json carries the same outcome; flutter stops at the end reached.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(work.join("results/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["settle"], s);
+    let flutter = read_csv(&work.join("results/flutter_vs_time.csv"));
+    let last = flutter.iter().map(|r| num(r, "time_s")).fold(0.0, f64::max);
+    assert!(
+        last <= end + 1e-12 && last > end - 0.005,
+        "last evaluation {last}"
+    );
+    let page = std::fs::read_to_string(work.join("results/report.html")).unwrap();
+    assert!(
+        page.contains(&format!("settled at t = {end} s")),
+        "report.html"
+    );
+
+    // Settled is done: a rerun recomputes nothing.
+    let again = run(&spec, &work, &[]);
+    assert_ok(&again, "the rerun");
+    assert!(
+        text(&again.stdout).contains("0 stage(s) ran, 9 skipped"),
+        "{}",
+        describe(&again)
+    );
+}
