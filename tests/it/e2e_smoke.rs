@@ -1234,7 +1234,7 @@ fn settle_lift(work: &Path) -> (Vec<f64>, Vec<f64>) {
 /// uninterrupted run's lift (a cross-check of v1912's `average` condition against
 /// `cfd::settle::settled_at`); the lift up to it equals the uninterrupted run's (same solver,
 /// same steps); the outcome is in the manifest and `summary.json`; the flutter evaluation times
-/// stop at it; a rerun recomputes nothing.
+/// stop at it; a rerun recomputes nothing; an interrupted settle resumes to the same end.
 #[test]
 fn settle_ends_when_the_lift_has_settled() {
     if !have_openfoam() {
@@ -1321,5 +1321,34 @@ fn settle_ends_when_the_lift_has_settled() {
         text(&again.stdout).contains("0 stage(s) ran, 9 skipped"),
         "{}",
         describe(&again)
+    );
+
+    // A settle interrupted after its write at 0.03 s (as by a crash: the record says running,
+    // the last time directory is gone) resumes from 0.03 s with runTimeControl's window read
+    // back from that time, so it ends at the same step.
+    let mut m = manifest(&work);
+    m["stages"]["settle"]["status"] = serde_json::json!({"state": "running"});
+    let text_m = serde_json::to_string_pretty(&m).unwrap();
+    std::fs::write(work.join("manifest.json"), text_m).unwrap();
+    std::fs::remove_dir_all(work.join(format!("case/unsteady/{end}"))).unwrap();
+    let resumed = run(&spec, &work, &[]);
+    assert_ok(&resumed, "the resumed settle");
+    let m = manifest(&work);
+    assert_eq!(
+        m["stages"]["settle"]["outputs"]["resumed"],
+        true,
+        "{}",
+        describe(&resumed)
+    );
+    let s2 = settle_outcome(&work);
+    assert_eq!(s2["end_time_s"].as_f64(), Some(end), "{s2}");
+    assert_eq!(s2["criterion_met"], true);
+    let (t2, lift2) = settle_lift(&work);
+    assert_eq!(t2.last().copied(), Some(end));
+    let (a, b) = (lift2.last().unwrap(), lift.last().unwrap());
+    let rel = (a - b).abs() / b.abs();
+    assert!(
+        rel < RESTART_RTOL,
+        "resumed lift at {end}: {a} vs {b} ({rel:.1e})"
     );
 }
