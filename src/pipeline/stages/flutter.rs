@@ -9,7 +9,7 @@ use crate::cfd::slopes::SlopeConfig;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::pipeline::analysis::{self, CfdFlow};
 use crate::pipeline::setup::FlutterSetup;
-use crate::results::{FlutterTimeRow, SlopeRow, Summary, VariantSummary};
+use crate::results::SlopeRow;
 
 use super::provenance::provenance;
 use super::{Env, failed, inputs_under};
@@ -62,7 +62,12 @@ impl Stage for Analytical<'_> {
         &[]
     }
     fn inputs(&self) -> Value {
-        inputs_under("flutter", &self.env.setup.flutter)
+        let s = self.env.setup;
+        let mut v = inputs_under("flutter", &s.flutter);
+        if let Value::Object(m) = &mut v {
+            m.insert("report".into(), serde_json::json!({ "f06": s.report.f06 }));
+        }
+        v
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let setup = self.env.setup;
@@ -78,6 +83,8 @@ impl Stage for Analytical<'_> {
             &setup.flutter,
             &provenance(&self.env, ctx),
             &results,
+            setup.report.f06,
+            None,
         )
         .map_err(failed)?;
         let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));
@@ -105,6 +112,12 @@ impl Stage for Analytical<'_> {
 struct CoupledInputs<'a> {
     flutter: &'a FlutterSetup,
     cfd: CfdSide<'a>,
+    report: ReportSide,
+}
+
+#[derive(Serialize)]
+struct ReportSide {
+    f06: crate::spec::F06States,
 }
 
 #[derive(Serialize)]
@@ -128,11 +141,15 @@ impl Stage for Coupled<'_> {
             cfd: CfdSide {
                 slopes: &cfd.slopes,
             },
+            report: ReportSide {
+                f06: self.env.setup.report.f06,
+            },
         };
         serde_json::to_value(&i).unwrap_or(Value::Null)
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let cfd = self.env.cfd()?;
+        let setup = self.env.setup;
         let dir = self.env.results_dir();
         let slopes: Vec<SlopeRow> = crate::results::read_rows(&dir).map_err(failed)?;
         let s = &cfd.slopes;
@@ -143,60 +160,52 @@ impl Stage for Coupled<'_> {
             mean_chord: s.mean_chord,
         };
         let t0 = std::time::Instant::now();
-        let rows: Vec<FlutterTimeRow> =
-            analysis::flutter_vs_time(&self.env.setup.flutter, flow, &slopes).map_err(failed)?;
+        let coupled = analysis::flutter_vs_time(&setup.flutter, flow, &slopes).map_err(failed)?;
         let solve_seconds = t0.elapsed().as_secs_f64();
-        let path = crate::results::write_rows(&dir, &rows).map_err(failed)?;
-        let first_t = rows.first().map(|r| r.time_s);
-        let first: Vec<&FlutterTimeRow> =
-            rows.iter().filter(|r| Some(r.time_s) == first_t).collect();
-        let summary = self.write_summary(ctx, &first)?;
-        let out = FlutterOutput {
-            solve_seconds,
-            rows: rows.len(),
-            baseline: first
-                .iter()
-                .map(|r| Baseline::new(&r.variant, r.flutter_speed_cfd_m_s))
-                .collect(),
+        for w in coupled.variants.iter().flat_map(|v| &v.warnings) {
+            eprintln!("flutter: warning: {w}");
+        }
+        let rows = &coupled.rows;
+        let path = crate::results::write_rows(&dir, rows).map_err(failed)?;
+        // The CFD-slope states as an analytical run writes its states: flutter_summary.csv,
+        // vg.csv, summary.json and the F06 pages, each state with its time and phase.
+        let inputs = CoupledInputs {
+            flutter: &setup.flutter,
+            cfd: CfdSide { slopes: s },
+            report: ReportSide {
+                f06: setup.report.f06,
+            },
         };
-        Ok(Outputs::of(&out)?.with_files([path, summary]))
-    }
-}
-
-impl Coupled<'_> {
-    /// `summary.json` of a CFD run: per variant the flutter speed (CFD slope) and the slope
-    /// at the first evaluation time, and how the settle ended.
-    fn write_summary(
-        &self,
-        ctx: &StageContext,
-        first: &[&FlutterTimeRow],
-    ) -> Result<std::path::PathBuf, StageError> {
-        let variants = first
-            .iter()
-            .map(|r| VariantSummary {
-                name: r.variant.clone(),
-                baseline_flutter_speed_m_s: r.flutter_speed_cfd_m_s,
-                baseline_natural_frequencies_hz: Vec::new(),
-                baseline_lift_slope: Some(r.cfd_slope_per_rad),
-                states: Vec::new(),
-                crossings: Vec::new(),
-                warnings: Vec::new(),
-            })
-            .collect();
+        // How the settle ended (openfoam backend), for summary.json.
         let settle = ctx
             .upstream::<super::SolveOutput>("settle")
             .ok()
             .and_then(|s| s.settle);
-        let summary = Summary {
-            pipeline: self.env.setup.name.clone(),
-            program_version: crate::build::identity(),
-            provenance: Some(provenance(&self.env, ctx)),
-            spec: self.inputs(),
-            variants,
-            settle,
+        let written = analysis::write(
+            &dir,
+            &setup.name,
+            &inputs,
+            &provenance(&self.env, ctx),
+            &coupled.variants,
+            setup.report.f06,
+            settle.as_ref(),
+        )
+        .map_err(failed)?;
+        let first_t = rows.first().map(|r| r.time_s);
+        let first = rows.iter().filter(|r| Some(r.time_s) == first_t);
+        let out = FlutterOutput {
+            solve_seconds,
+            rows: rows.len(),
+            baseline: first
+                .map(|r| Baseline::new(&r.variant, r.flutter_speed_cfd_m_s))
+                .collect(),
         };
-        let path = self.env.results_dir().join(Summary::<()>::FILE);
-        crate::results::write_json(&path, &summary).map_err(failed)?;
-        Ok(path)
+        Ok(Outputs::of(&out)?.with_files([
+            path,
+            written.summary_csv,
+            written.vg_csv,
+            written.summary_json,
+            written.f06,
+        ]))
     }
 }
