@@ -326,6 +326,7 @@ pub fn write<S: Serialize>(
     provenance: &crate::results::Provenance,
     results: &[VariantResult],
     f06: F06States,
+    settle: Option<&crate::results::SettleOutcome>,
 ) -> Result<Written, crate::results::ResultsError> {
     let rows = summary_rows(results);
     let written = Written {
@@ -371,6 +372,7 @@ pub fn write<S: Serialize>(
         provenance: Some(provenance.clone()),
         spec: inputs,
         variants,
+        settle: settle.cloned(),
     };
     crate::results::write_json(&written.summary_json, &summary)?;
     Ok(written)

@@ -84,6 +84,7 @@ impl Stage for Analytical<'_> {
             &provenance(&self.env, ctx),
             &results,
             setup.report.f06,
+            None,
         )
         .map_err(failed)?;
         let rows = crate::results::summary::one_per_state(&analysis::summary_rows(&results));
@@ -175,6 +176,11 @@ impl Stage for Coupled<'_> {
                 f06: setup.report.f06,
             },
         };
+        // How the settle ended (openfoam backend), for summary.json.
+        let settle = ctx
+            .upstream::<super::SolveOutput>("settle")
+            .ok()
+            .and_then(|s| s.settle);
         let written = analysis::write(
             &dir,
             &setup.name,
@@ -182,6 +188,7 @@ impl Stage for Coupled<'_> {
             &provenance(&self.env, ctx),
             &coupled.variants,
             setup.report.f06,
+            settle.as_ref(),
         )
         .map_err(failed)?;
         let first_t = rows.first().map(|r| r.time_s);

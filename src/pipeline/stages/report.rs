@@ -66,6 +66,15 @@ impl<'a> Report<'a> {
             Some((AeroBackend::Stub, _)) => "stub (synthetic lift)".into(),
             _ => "CFD".into(),
         };
+        let mut lines = provenance(&self.env, ctx).lines();
+        // How the settle ended: at its maximum, or earlier on its criterion.
+        if let Some(s) = ctx
+            .upstream::<super::SolveOutput>("settle")
+            .ok()
+            .and_then(|s| s.settle)
+        {
+            lines.push(("settle".into(), s.describe()));
+        }
         use crate::report::figures::{DampingAxis, FrequencyUnit};
         use crate::spec::{DampingChoice, FrequencyChoice};
         RunInfo {
@@ -80,7 +89,7 @@ impl<'a> Report<'a> {
             },
             slope_source,
             mode_names: mode_names(setup),
-            provenance: provenance(&self.env, ctx).lines(),
+            provenance: lines,
             units,
             ..RunInfo::new(&setup.name)
         }

@@ -18,6 +18,7 @@
 //! - [`resume`]: the time a restart starts from, and removing what lies beyond it;
 //! - [`complete`]: whether a field file was completely written;
 //! - [`check_mesh`]: the checkMesh verdict from its log;
+//! - [`settle_stop`]: the settle's `runTimeControl` entry (its end on a criterion);
 //! - [`script`]: the archived dictionaries of each stage and `commands.sh`, the chain by hand.
 
 pub mod check_mesh;
@@ -30,6 +31,7 @@ pub mod layout;
 pub mod params;
 pub mod resume;
 pub mod script;
+pub mod settle_stop;
 pub mod steps;
 
 use std::path::Path;
@@ -47,6 +49,7 @@ pub use error::CaseError;
 pub use layout::{Layout, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS, processor_dirs};
 pub use params::{CaseParams, MeshParams, stretch_problem};
 pub use resume::{latest_complete_time, remove_times_after, rewind_to_latest_complete};
+pub use settle_stop::SettleStop;
 pub use steps::FileStep;
 
 /// The stages that touch OpenFOAM.
@@ -83,6 +86,14 @@ impl Case {
     /// Validate the parameters and size the domain.
     pub fn new(params: CaseParams, names: Names, work: &Path) -> Result<Self, CaseError> {
         params.validate()?;
+        if params.settle_until.is_some()
+            && names.settle_stopper != super::version::SettleStopper::RunTimeControl
+        {
+            return Err(CaseError::Invalid {
+                field: "cfd.morph.settle.until",
+                message: "this OpenFOAM has no runTimeControl function object (ESI v1912 or later has it), and the program's own stop on the criterion is not built yet: give `cfd.morph.settle` as seconds".into(),
+            });
+        }
         let domain = domain(&params)?;
         Ok(Self {
             params,
@@ -97,6 +108,20 @@ impl Case {
 pub(crate) mod tests {
     use super::*;
     use crate::cfd::foam::version::FoamVersion;
+    use crate::cfd::settle::SettleCriterion;
+
+    #[test]
+    fn a_settle_criterion_needs_a_version_that_can_end_on_it() {
+        let mut p = CaseParams::smoke();
+        p.settle_until = Some(SettleCriterion {
+            lift_change: 1e-3,
+            over: 0.005,
+        });
+        assert!(case(p.clone()).is_ok());
+        let names = FoamVersion::parse("11").unwrap().names();
+        let e = Case::new(p, names, Path::new("runs/x")).unwrap_err();
+        assert!(e.to_string().starts_with("cfd.morph.settle.until: "), "{e}");
+    }
 
     /// A v1912 case in `runs/x` (nothing is written).
     pub(crate) fn case(p: CaseParams) -> Result<Case, CaseError> {
