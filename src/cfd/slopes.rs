@@ -218,22 +218,26 @@ pub fn force_rows(history: &History, cfg: &SlopeConfig) -> Result<Vec<ForceRow>,
         .map(|i| {
             let t = history.time[i];
             let r = history.row(i);
-            let f = [r[ix], r[iy], r[iz]];
-            let area = cfg.schedule.planform_area(cfg.mean_chord, t);
-            let l = lift(f, cfg.lift_direction);
-            ForceRow {
-                time_s: t,
-                span_m: cfg.schedule.span(t),
-                area_m2: area,
-                fx_n: f[0],
-                fy_n: f[1],
-                fz_n: f[2],
-                lift_n: l,
-                cl: lift_coefficient(l, q, area),
-                phase: cfg.schedule.phase(t),
-            }
+            force_row(t, [r[ix], r[iy], r[iz]], cfg, q, cfg.schedule.phase(t))
         })
         .collect())
+}
+
+// A row of `forces.csv`: force `f` at time `t`, with lift L = F·ê and C_L = L/(q A(t)).
+fn force_row(t: f64, f: [f64; 3], cfg: &SlopeConfig, q: f64, phase: Phase) -> ForceRow {
+    let area = cfg.schedule.planform_area(cfg.mean_chord, t);
+    let l = lift(f, cfg.lift_direction);
+    ForceRow {
+        time_s: t,
+        span_m: cfg.schedule.span(t),
+        area_m2: area,
+        fx_n: f[0],
+        fy_n: f[1],
+        fz_n: f[2],
+        lift_n: l,
+        cl: lift_coefficient(l, q, area),
+        phase,
+    }
 }
 
 /// The row of `forces.csv` at t = 0 from the converged steady initialisation (phase
@@ -241,20 +245,7 @@ pub fn force_rows(history: &History, cfg: &SlopeConfig) -> Result<Vec<ForceRow>,
 pub fn initial_row(steady: &SteadyForce, cfg: &SlopeConfig) -> Result<ForceRow, SlopeError> {
     check(cfg)?;
     let q = dynamic_pressure(cfg.rho, cfg.speed);
-    let area = cfg.schedule.planform_area(cfg.mean_chord, 0.0);
-    let f = steady.force;
-    let l = lift(f, cfg.lift_direction);
-    Ok(ForceRow {
-        time_s: 0.0,
-        span_m: cfg.schedule.span(0.0),
-        area_m2: area,
-        fx_n: f[0],
-        fy_n: f[1],
-        fz_n: f[2],
-        lift_n: l,
-        cl: lift_coefficient(l, q, area),
-        phase: Phase::Initial,
-    })
+    Ok(force_row(0.0, steady.force, cfg, q, Phase::Initial))
 }
 
 /// The evaluation times for a history spanning [first, last].

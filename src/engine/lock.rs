@@ -197,8 +197,13 @@ pub fn clean(work: &Path) -> Result<bool, CleanError> {
         return Err(CleanError::NotAWorkDir(work.to_path_buf()));
     }
     let lock = WorkLock::acquire(work)?;
-    let r = std::fs::remove_dir_all(work).map_err(|source| CleanError::Remove {
-        path: work.to_path_buf(),
+    remove_held(work, lock)
+}
+
+/// Remove `dir` (the whole tree) while `lock` is held, releasing it after.
+pub fn remove_held(dir: &Path, lock: WorkLock) -> Result<bool, CleanError> {
+    let r = std::fs::remove_dir_all(dir).map_err(|source| CleanError::Remove {
+        path: dir.to_path_buf(),
         source,
     });
     drop(lock);

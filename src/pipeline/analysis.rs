@@ -395,6 +395,18 @@ pub struct CfdFlow<'a> {
     pub mean_chord: f64,
 }
 
+impl<'a> CfdFlow<'a> {
+    /// The flow the slopes of `cfg` were derived in.
+    pub fn of(cfg: &'a crate::cfd::slopes::SlopeConfig) -> Self {
+        CfdFlow {
+            schedule: &cfg.schedule,
+            rho: cfg.rho,
+            speed: cfg.speed,
+            mean_chord: cfg.mean_chord,
+        }
+    }
+}
+
 /// The p-k problems of the coupling, in the order [`flutter_vs_time`] reads them: per
 /// variant, per evaluation time, the CFD slope then the thin-airfoil slope, each on the
 /// structure of that time's span.

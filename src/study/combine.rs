@@ -174,12 +174,7 @@ fn pair(
         })
         .collect();
     let s = &cfd.slopes;
-    let flow = CfdFlow {
-        schedule: &s.schedule,
-        rho: s.rho,
-        speed: s.speed,
-        mean_chord: s.mean_chord,
-    };
+    let flow = CfdFlow::of(s);
     let flutter = analysis::flutter_vs_time(&setup.flutter, flow, &samples)
         .map(|c| c.rows)
         .map_err(|source| {

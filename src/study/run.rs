@@ -535,6 +535,13 @@ pub fn clean(root: &Path, case: Option<&str>) -> Result<bool, crate::engine::Cle
     if !root.exists() {
         return Ok(false);
     }
+    // Only what a study wrote: never a directory that merely was named as its work dir.
+    let looks_like_study = ["study.json", crate::engine::lock::FILE, "cases"]
+        .iter()
+        .any(|n| root.join(n).exists());
+    if !looks_like_study {
+        return Err(crate::engine::CleanError::NotAWorkDir(root.to_path_buf()));
+    }
     let lock = WorkLock::acquire(root)?;
     for sub in ["cases", "shared"] {
         if let Ok(entries) = std::fs::read_dir(root.join(sub)) {
@@ -543,17 +550,21 @@ pub fn clean(root: &Path, case: Option<&str>) -> Result<bool, crate::engine::Cle
             }
         }
     }
-    let r = std::fs::remove_dir_all(root).map_err(|source| crate::engine::CleanError::Remove {
-        path: root.to_path_buf(),
-        source,
-    });
-    drop(lock);
-    r.map(|_| true)
+    crate::engine::lock::remove_held(root, lock)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clean_refuses_a_directory_that_no_study_wrote() {
+        let d = tempfile::tempdir().unwrap();
+        std::fs::write(d.path().join("thesis.tex"), "keep me").unwrap();
+        let e = clean(d.path(), None).unwrap_err();
+        assert!(matches!(e, crate::engine::CleanError::NotAWorkDir(_)), "{e}");
+        assert!(d.path().join("thesis.tex").is_file());
+    }
 
     #[test]
     fn forcing_a_shared_stage_reruns_it_in_the_store_and_copies_again() {

@@ -153,12 +153,7 @@ impl Stage for Coupled<'_> {
         let dir = self.env.results_dir();
         let slopes: Vec<SlopeRow> = crate::results::read_rows(&dir).map_err(failed)?;
         let s = &cfd.slopes;
-        let flow = CfdFlow {
-            schedule: &s.schedule,
-            rho: s.rho,
-            speed: s.speed,
-            mean_chord: s.mean_chord,
-        };
+        let flow = CfdFlow::of(s);
         let t0 = std::time::Instant::now();
         let coupled = analysis::flutter_vs_time(&setup.flutter, flow, &slopes).map_err(failed)?;
         let solve_seconds = t0.elapsed().as_secs_f64();
