@@ -562,7 +562,10 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         std::fs::write(d.path().join("thesis.tex"), "keep me").unwrap();
         let e = clean(d.path(), None).unwrap_err();
-        assert!(matches!(e, crate::engine::CleanError::NotAWorkDir(_)), "{e}");
+        assert!(
+            matches!(e, crate::engine::CleanError::NotAWorkDir(_)),
+            "{e}"
+        );
         assert!(d.path().join("thesis.tex").is_file());
     }
 
