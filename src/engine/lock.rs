@@ -161,13 +161,26 @@ pub fn holder(work: &Path) -> Result<Option<Holder>, LockError> {
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
         Err(source) => return Err(LockError::Io { path, source }),
     };
-    match file.try_lock_shared() {
-        Ok(()) => {
-            let _ = file.unlock();
-            Ok(None)
+    // As in `acquire`: a lock that names this very process and is held by nobody else is a
+    // child between fork and exec, gone within moments.
+    let mut tries = 0;
+    loop {
+        match file.try_lock_shared() {
+            Ok(()) => {
+                let _ = file.unlock();
+                return Ok(None);
+            }
+            Err(TryLockError::WouldBlock) => {
+                let holder = read_holder(&mut file);
+                if holder.pid == Some(std::process::id()) && tries < 100 {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                    continue;
+                }
+                return Ok(Some(holder));
+            }
+            Err(TryLockError::Error(source)) => return Err(LockError::Io { path, source }),
         }
-        Err(TryLockError::WouldBlock) => Ok(Some(read_holder(&mut file))),
-        Err(TryLockError::Error(source)) => Err(LockError::Io { path, source }),
     }
 }
 

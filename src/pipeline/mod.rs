@@ -175,6 +175,10 @@ impl Pipeline {
 
     /// Run the pipeline, explaining each stage decision on `out`.
     pub fn run(&self, opts: &Options, out: &mut dyn Write) -> Result<RunReport, PlanError> {
+        if let Some(r) = self.setup.cfd.as_ref().and_then(|c| c.ranks.as_ref()) {
+            // The ranks chosen without `cfd.parallel`, said once.
+            let _ = writeln!(out, "cfd: {}", r.reason);
+        }
         self.with_engine(opts, |e| e.run(&opts.force, out))
     }
 

@@ -152,6 +152,8 @@ pub struct CfdSetup {
     pub slopes: SlopeConfig,
     /// The stub backend's configuration.
     pub stub: StubConfig,
+    /// The ranks chosen for an OpenFOAM run without `cfd.parallel`, and why.
+    pub ranks: Option<super::ranks::RankChoice>,
 }
 
 impl CfdSetup {
@@ -174,7 +176,7 @@ impl CfdSetup {
             .slopes
             .evaluate_every
             .unwrap_or(inputs.morph.duration / DEFAULT_EVALUATIONS_PER_MORPH);
-        CfdSetup {
+        let mut setup = CfdSetup {
             backend: backend.unwrap_or(cfd.backend),
             recording: Recording {
                 dir: recording_dir(cfd.recording.as_deref(), name, spec_dir),
@@ -184,7 +186,30 @@ impl CfdSetup {
             case,
             inputs,
             execution,
+            ranks: None,
+        };
+        if cfd.parallel.is_none() && setup.backend == AeroBackend::Openfoam {
+            setup.choose_ranks();
         }
+        setup
+    }
+
+    /// Without `cfd.parallel`: the ranks that pay for this case on this machine's cores
+    /// ([`super::ranks::choose`]).
+    fn choose_ranks(&mut self) {
+        let (Some(cells), steps) = (
+            super::estimate::cell_count(self),
+            super::estimate::time_step_count(self),
+        ) else {
+            return;
+        };
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let choice = super::ranks::choose(cells, steps, cores);
+        if choice.np != self.execution.np {
+            self.execution.np = choice.np;
+            self.case = self.inputs.case_params(&self.execution);
+        }
+        self.ranks = Some(choice);
     }
 
     /// The morph kinematics.

@@ -202,6 +202,16 @@ fn time_steps(cfd: &CfdSetup) -> Work {
     }
 }
 
+/// The estimated cells of the case (None when the domain cannot be sized).
+pub fn cell_count(cfd: &CfdSetup) -> Option<f64> {
+    cells(cfd).map(|w| w.total())
+}
+
+/// The time steps of morph and settle.
+pub fn time_step_count(cfd: &CfdSetup) -> f64 {
+    time_steps(cfd).total()
+}
+
 /// Cells: the background cells of the case domain × a refinement factor (None when the
 /// domain cannot be sized; validation reports why).
 fn cells(cfd: &CfdSetup) -> Option<Work> {

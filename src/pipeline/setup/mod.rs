@@ -5,6 +5,7 @@
 pub mod cfd;
 pub mod estimate;
 pub mod physics;
+pub mod ranks;
 pub mod recording;
 pub mod work_dir;
 
