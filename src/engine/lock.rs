@@ -109,30 +109,12 @@ impl WorkLock {
             .truncate(false)
             .open(&path)
             .map_err(io_err)?;
-        // A lock can be held for an instant by someone who does not run: a child this process
-        // is starting shares the open file description (and so the flock) between fork and
-        // exec, and `status` takes a shared lock to see whether a run is live. Such a lock
-        // names this PID, or is gone within microseconds; wait briefly before refusing.
-        let mut tries = 0;
-        loop {
-            match file.try_lock() {
-                Ok(()) => break,
-                Err(TryLockError::WouldBlock) => {
-                    let holder = read_holder(&mut file);
-                    let own = holder.pid == Some(std::process::id());
-                    if tries < if own { 100 } else { 5 } {
-                        tries += 1;
-                        std::thread::sleep(std::time::Duration::from_millis(10));
-                        continue;
-                    }
-                    return Err(LockError::Held {
-                        work: work.to_path_buf(),
-                        path,
-                        holder,
-                    });
-                }
-                Err(TryLockError::Error(e)) => return Err(io_err(e)),
-            }
+        if let Err(holder) = lock_briefly(&mut file, false).map_err(io_err)? {
+            return Err(LockError::Held {
+                work: work.to_path_buf(),
+                path,
+                holder,
+            });
         }
         let text = Holder::current().to_text();
         file.set_len(0)
@@ -161,25 +143,41 @@ pub fn holder(work: &Path) -> Result<Option<Holder>, LockError> {
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
         Err(source) => return Err(LockError::Io { path, source }),
     };
-    // As in `acquire`: a lock that names this very process and is held by nobody else is a
-    // child between fork and exec, gone within moments.
+    match lock_briefly(&mut file, true) {
+        Ok(Ok(())) => {
+            let _ = file.unlock();
+            Ok(None)
+        }
+        Ok(Err(holder)) => Ok(Some(holder)),
+        Err(source) => Err(LockError::Io { path, source }),
+    }
+}
+
+/// Take `file`'s lock (shared or exclusive) without blocking, or give who holds it. A lock
+/// can be held for an instant by someone who does not run: a child this process is starting
+/// shares the open file description (and so the flock) between fork and exec, and `status`
+/// takes a shared lock to see whether a run is live. Such a lock names this PID, or is gone
+/// within microseconds: wait briefly (up to 1 s, or 50 ms for another PID) before giving up.
+fn lock_briefly(file: &mut File, shared: bool) -> io::Result<Result<(), Holder>> {
     let mut tries = 0;
     loop {
-        match file.try_lock_shared() {
-            Ok(()) => {
-                let _ = file.unlock();
-                return Ok(None);
-            }
+        let r = if shared {
+            file.try_lock_shared()
+        } else {
+            file.try_lock()
+        };
+        match r {
+            Ok(()) => return Ok(Ok(())),
             Err(TryLockError::WouldBlock) => {
-                let holder = read_holder(&mut file);
-                if holder.pid == Some(std::process::id()) && tries < 100 {
-                    tries += 1;
-                    std::thread::sleep(std::time::Duration::from_millis(10));
-                    continue;
+                let holder = read_holder(file);
+                let own = holder.pid == Some(std::process::id());
+                if tries >= if own { 100 } else { 5 } {
+                    return Ok(Err(holder));
                 }
-                return Ok(Some(holder));
+                tries += 1;
+                std::thread::sleep(std::time::Duration::from_millis(10));
             }
-            Err(TryLockError::Error(source)) => return Err(LockError::Io { path, source }),
+            Err(TryLockError::Error(e)) => return Err(e),
         }
     }
 }

@@ -31,6 +31,17 @@ pub enum Phase {
     Settle,
 }
 
+impl Phase {
+    /// The phase's name, as in the CSV files (`initial`, `morph`, `settle`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Initial => "initial",
+            Phase::Morph => "morph",
+            Phase::Settle => "settle",
+        }
+    }
+}
+
 impl MorphSchedule {
     /// Tip speed V_tip = (S1 − S0)/T, m/s.
     pub fn tip_speed(&self) -> f64 {

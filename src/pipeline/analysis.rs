@@ -495,7 +495,14 @@ pub fn flutter_vs_time(
             };
             let with_cfd = get(0)?;
             let thin = get(1)?;
-            rows.push(time_row(&variant.name, setup, &cfd, s, &with_cfd, &thin));
+            rows.push(time_row(
+                &variant.name,
+                setup,
+                &cfd,
+                (s, p),
+                &with_cfd,
+                &thin,
+            ));
             states.push(SolvedState {
                 p,
                 span_m: setup.structure.semi_span(p),
@@ -516,17 +523,17 @@ pub fn flutter_vs_time(
     Ok(CoupledResults { rows, variants })
 }
 
-// A row of `flutter_vs_time.csv`: the state with the CFD slope and with the thin-airfoil one.
+// A row of `flutter_vs_time.csv` for sample `s` at extension `p`: the state with the CFD
+// slope and with the thin-airfoil one.
 fn time_row(
     variant: &str,
     setup: &FlutterSetup,
     cfd: &CfdFlow<'_>,
-    s: &SlopeRow,
+    (s, p): (&SlopeRow, f64),
     with_cfd: &StateResult,
     thin: &StateResult,
 ) -> FlutterTimeRow {
     let q = 0.5 * cfd.rho * cfd.speed * cfd.speed;
-    let p = cfd.schedule.extension(s.time_s);
     let (with_cfd, thin) = (with_cfd.flutter, thin.flutter);
     FlutterTimeRow {
         variant: variant.to_string(),

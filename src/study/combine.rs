@@ -305,7 +305,7 @@ fn study_table(study: &StudyRun, results: &[Option<CaseResults>], pairs: &[PairR
         row.extend([r.variant.clone(), source.into(), with.into()]);
         row.extend([
             cell(Some(r.time_s)),
-            phase(r.phase).into(),
+            r.phase.name().into(),
             cell(Some(r.span_m)),
         ]);
         row.extend([
@@ -353,7 +353,7 @@ fn pairs_table(study: &StudyRun, pairs: &[PairResults]) -> Csv {
                     study.cases[p.low].id.clone(),
                     study.cases[p.high].id.clone(),
                     cell(Some(t)),
-                    phase(ph).into(),
+                    ph.name().into(),
                     cell(Some(span)),
                     cell(Some(a)),
                     cell(Some(b)),
@@ -363,14 +363,6 @@ fn pairs_table(study: &StudyRun, pairs: &[PairResults]) -> Csv {
         })
         .collect();
     Csv { headers, rows }
-}
-
-fn phase(p: Phase) -> &'static str {
-    match p {
-        Phase::Initial => "initial",
-        Phase::Morph => "morph",
-        Phase::Settle => "settle",
-    }
 }
 
 /// Write a table as CSV, atomically.

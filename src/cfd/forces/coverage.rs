@@ -102,11 +102,7 @@ impl PhaseSpan {
 
     /// The phase's name in messages.
     fn name(&self) -> &'static str {
-        match self.phase {
-            Phase::Initial => "initial",
-            Phase::Morph => "morph",
-            Phase::Settle => "settle",
-        }
+        self.phase.name()
     }
 }
 

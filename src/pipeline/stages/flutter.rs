@@ -12,7 +12,7 @@ use crate::pipeline::setup::FlutterSetup;
 use crate::results::SlopeRow;
 
 use super::provenance::provenance;
-use super::{Env, failed, inputs_under};
+use super::{Env, failed};
 
 /// The analytical `flutter` stage.
 pub struct Analytical<'a> {
@@ -63,11 +63,11 @@ impl Stage for Analytical<'_> {
     }
     fn inputs(&self) -> Value {
         let s = self.env.setup;
-        let mut v = inputs_under("flutter", &s.flutter);
-        if let Value::Object(m) = &mut v {
-            m.insert("report".into(), serde_json::json!({ "f06": s.report.f06 }));
-        }
-        v
+        let i = AnalyticalInputs {
+            flutter: &s.flutter,
+            report: ReportSide { f06: s.report.f06 },
+        };
+        serde_json::to_value(&i).unwrap_or(Value::Null)
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let setup = self.env.setup;
@@ -112,6 +112,13 @@ impl Stage for Analytical<'_> {
 struct CoupledInputs<'a> {
     flutter: &'a FlutterSetup,
     cfd: CfdSide<'a>,
+    report: ReportSide,
+}
+
+/// What the analytical `flutter` stage read: the flutter problem and the F06 states.
+#[derive(Serialize)]
+struct AnalyticalInputs<'a> {
+    flutter: &'a FlutterSetup,
     report: ReportSide,
 }
 
