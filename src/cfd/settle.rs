@@ -15,6 +15,25 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Who should end a settle on its criterion (`cfd.solver.settle_stopper`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopperChoice {
+    /// OpenFOAM's own `runTimeControl` where the version has it, else the program.
+    #[default]
+    Auto,
+    /// OpenFOAM's `runTimeControl` (an error on a version without it).
+    RunTimeControl,
+    /// The program: it follows the force output and sends the solver its stop signal.
+    Supervisor,
+}
+
+impl StopperChoice {
+    pub fn is_auto(&self) -> bool {
+        *self == StopperChoice::Auto
+    }
+}
+
 /// When the flow counts as settled.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SettleCriterion {

@@ -238,6 +238,10 @@ pub struct CfdSolverSpec {
     /// Binary field output (default false: ASCII).
     #[serde(default)]
     pub binary: bool,
+    /// Who ends the settle on its criterion: `auto` (OpenFOAM's runTimeControl where the
+    /// version has it, else the program), `run_time_control` or `supervisor`.
+    #[serde(default)]
+    pub settle_stopper: crate::cfd::settle::StopperChoice,
 }
 
 /// MPI decomposition.

@@ -1370,3 +1370,73 @@ fn settle_ends_when_the_lift_has_settled() {
         "resumed lift at {end}: {a} vs {b} ({rel:.1e})"
     );
 }
+
+/// Where OpenFOAM cannot end the settle itself (the Foundation's releases have no
+/// runTimeControl), the program does: forced here on v1912 with `settle_stopper: supervisor`.
+/// The settle is allowed 0.2 s so that the stop, which the supervisor sends after it reads the
+/// force output (a few steps late on a 5 ms step), lands before the maximum. It ends on or
+/// after the first settled step of the reference's lift (`settled_at`, as in the
+/// runTimeControl test) and well before the maximum, as the outcome records; the lift up to
+/// it is the uninterrupted run's; the solver log shows no runTimeControl.
+#[test]
+fn the_supervisor_ends_the_settle_where_openfoam_cannot() {
+    if !have_openfoam() {
+        return;
+    }
+    let r = reference();
+    let d = scratch("settle_supervisor");
+    let work = reference_copy(d.path());
+    let spec = spec_copy(
+        d.path(),
+        "smoke_supervised.yaml",
+        &[
+            (
+                "settle: 0.02}",
+                "settle: {max: 0.2, until: {lift_change: 1.0e-3, over: 0.005}}}",
+            ),
+            (
+                "write_interval: 0.01}",
+                "write_interval: 0.01, settle_stopper: supervisor}",
+            ),
+        ],
+    );
+    let o = run(&spec, &work, &[]);
+    assert_ok(&o, "the supervised settle");
+    let s = settle_outcome(&work);
+    assert_eq!(s["stopper"], "supervisor", "{s}");
+    assert_eq!(s["criterion_met"], true, "{s}");
+    let (max_end, end) = (0.22, s["end_time_s"].as_f64().unwrap());
+    assert_eq!(s["max_end_time_s"].as_f64(), Some(max_end));
+
+    let (t_ref, lift_ref) = settle_lift(&r.work);
+    let forces_ref = read_csv(&r.work.join("results/forces.csv"));
+    let morph_end = forces_ref.iter().rfind(|r| r["phase"] == "morph").unwrap();
+    let tolerance = 1e-3 * num(morph_end, "lift_n").abs();
+    let expected = pipeline::cfd::settle::settled_at(&t_ref, &lift_ref, 5, tolerance).unwrap();
+    assert!(
+        end >= expected - 1e-12 && end < max_end - 0.05,
+        "settled at {expected} s by the reference, the supervisor stopped at {end} s"
+    );
+    eprintln!("settled at {expected} s; the supervisor's stop ended the settle at {end} s");
+
+    let (t, lift) = settle_lift(&work);
+    assert_eq!(
+        t.last().copied(),
+        Some(end),
+        "forces.csv ends at the end reached"
+    );
+    for (i, (ti, li)) in t.iter().zip(&lift).take(t_ref.len()).enumerate() {
+        assert!((ti - t_ref[i]).abs() < 1e-12);
+        let rel = (li - lift_ref[i]).abs() / lift_ref[i].abs();
+        assert!(
+            rel < 1e-8,
+            "lift at t = {ti}: {li} vs {} ({rel:.1e})",
+            lift_ref[i]
+        );
+    }
+    let log = std::fs::read_to_string(work.join("log/settle/pimpleFoam.latest.log")).unwrap();
+    assert!(
+        !log.contains("runTimeControl"),
+        "the case has no runTimeControl"
+    );
+}

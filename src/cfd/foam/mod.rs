@@ -20,6 +20,7 @@ pub mod format;
 pub mod log;
 pub mod polymesh;
 pub mod render;
+pub mod settle_watch;
 pub mod times;
 pub mod version;
 

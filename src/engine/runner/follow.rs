@@ -22,6 +22,15 @@ pub const POLL: Duration = Duration::from_millis(50);
 /// How long [`Follower::finish`] waits for the last read of the log.
 const FINISH_TIMEOUT: Duration = Duration::from_secs(5);
 
+/// What the follower tells the supervisor at once.
+#[derive(Debug, Clone)]
+pub enum Alert {
+    /// The first failure in the log.
+    Failure(Failure),
+    /// The watcher's [`LineEvent::Done`] (sent once).
+    Done,
+}
+
 /// What the follower found.
 #[derive(Debug, Default)]
 pub struct Summary {
@@ -38,13 +47,13 @@ pub struct Follower {
 }
 
 impl Follower {
-    /// Follow `log` (opened for reading at its start) with `watcher`; the first failure is
-    /// also sent on `failures`.
+    /// Follow `log` (opened for reading at its start) with `watcher`; the first failure and
+    /// the first [`LineEvent::Done`] are also sent on `alerts`.
     pub fn start(
         log: File,
         watcher: Arc<dyn LogWatcher>,
         live: Arc<Live>,
-        failures: mpsc::UnboundedSender<Failure>,
+        alerts: mpsc::UnboundedSender<Alert>,
     ) -> Self {
         let (stop, stop_rx) = std_mpsc::channel();
         let (done_tx, done) = oneshot::channel();
@@ -52,7 +61,8 @@ impl Follower {
             let sink = Sink {
                 watcher,
                 live,
-                failures,
+                alerts,
+                done: false,
                 summary: Summary::default(),
             };
             let _ = done_tx.send(follow(log, &stop_rx, sink));
@@ -142,7 +152,9 @@ impl Lines {
 struct Sink {
     watcher: Arc<dyn LogWatcher>,
     live: Arc<Live>,
-    failures: mpsc::UnboundedSender<Failure>,
+    alerts: mpsc::UnboundedSender<Alert>,
+    /// [`Alert::Done`] was sent.
+    done: bool,
     summary: Summary,
 }
 
@@ -158,8 +170,14 @@ impl Sink {
             LineEvent::Monitor(v) => self.live.monitor(v),
             LineEvent::Failure(f) => {
                 if self.summary.failure.is_none() {
-                    let _ = self.failures.send(f.clone());
+                    let _ = self.alerts.send(Alert::Failure(f.clone()));
                     self.summary.failure = Some(f);
+                }
+            }
+            LineEvent::Done => {
+                if !self.done {
+                    self.done = true;
+                    let _ = self.alerts.send(Alert::Done);
                 }
             }
         }

@@ -7,7 +7,9 @@
 //! failures ([`follow`]: batched reads every [`POLL`], so the program's own writes cost what
 //! they cost under a shell redirection), and stops the whole group when the log shows a
 //! failure or the run is cancelled ([`stop`]): the job's stop signal if it has one, then
-//! SIGTERM after a grace period, then SIGKILL. Dropping the supervising future kills the group
+//! SIGTERM after a grace period, then SIGKILL. A watcher may also find the work done
+//! ([`LineEvent::Done`], e.g. a settled flow): the job then gets its stop signal and a clean
+//! exit is a success ([`Finished::stopped_early`]). Dropping the supervising future kills the group
 //! too, and the child gets SIGKILL if the supervising process itself dies.
 //!
 //! The supervisor knows no program: what a log line means is the watcher's business
@@ -47,7 +49,7 @@ pub use outcome::{FailedRun, Finished, Monitored, Reason, RunError, exit_reason}
 pub use progress::{Live, ProgressHub};
 pub use watch::{Failure, LineEvent, LogWatcher};
 
-use follow::{Follower, Summary};
+use follow::{Alert, Follower, Summary};
 use process::signal_group;
 use progress::Tracker;
 use std::fs::File;
@@ -105,18 +107,18 @@ pub async fn supervise(
     let (mut child, pid, mut guard) =
         process::spawn(job, out, err).map_err(|e| spawn_err(job, e))?;
     let live = Arc::new(Live::default());
-    let (fail_tx, fail_rx) = mpsc::unbounded_channel();
+    let (alert_tx, alert_rx) = mpsc::unbounded_channel();
     let follower = job
         .watcher
         .clone()
         .zip(reader)
-        .map(|(w, r)| Follower::start(r, w, live.clone(), fail_tx));
+        .map(|(w, r)| Follower::start(r, w, live.clone(), alert_tx));
     let mut stop = StopSequence::new(pid, job, sup);
     let mut tracker = sup.progress.track(&job.label, job.start_time, job.end_time);
     let status = wait_for_exit(
         &mut child,
         &mut stop,
-        fail_rx,
+        alert_rx,
         cancel,
         &mut tracker,
         &live,
@@ -139,6 +141,7 @@ pub async fn supervise(
         log: log_path,
         status,
         cancelled: stop.cancelled,
+        finishing: stop.finishing,
         live: &live,
     };
     ended.outcome(summary, started.elapsed())
@@ -171,7 +174,7 @@ fn create_log(job: &Job) -> Result<(PathBuf, File, File), RunError> {
 async fn wait_for_exit(
     child: &mut tokio::process::Child,
     stop: &mut StopSequence<'_>,
-    mut failures: mpsc::UnboundedReceiver<Failure>,
+    mut alerts: mpsc::UnboundedReceiver<Alert>,
     cancel: &CancelToken,
     tracker: &mut Tracker,
     live: &Live,
@@ -182,7 +185,10 @@ async fn wait_for_exit(
     loop {
         tokio::select! {
             st = child.wait() => return st,
-            Some(f) = failures.recv(), if !stop.failing => stop.failure(f.exits_by_itself()),
+            Some(a) = alerts.recv(), if !stop.failing => match a {
+                Alert::Failure(f) => stop.failure(f.exits_by_itself()),
+                Alert::Done => stop.finish(),
+            },
             _ = cancel.cancelled(), if !stop.cancelled => stop.cancel(),
             _ = cancel.escalated(), if stop.can_escalate() => stop.escalate(),
             _ = tokio::time::sleep_until(stop.deadline()), if stop.waiting() => {
@@ -200,6 +206,7 @@ struct Ended<'a> {
     log: PathBuf,
     status: ExitStatus,
     cancelled: bool,
+    finishing: bool,
     live: &'a Live,
 }
 
@@ -236,6 +243,7 @@ impl Ended<'_> {
             last_time: self.live.time(),
             steps: self.live.steps(),
             wall,
+            stopped_early: self.finishing,
         })
     }
 

@@ -124,4 +124,7 @@ pub struct Finished {
     /// Number of steps ([`super::LineEvent::Time`]) seen.
     pub steps: u64,
     pub wall: Duration,
+    /// The program was asked to stop because its watcher found the work done
+    /// ([`super::LineEvent::Done`]), and it exited cleanly.
+    pub stopped_early: bool,
 }

@@ -34,6 +34,8 @@ pub struct StopSequence<'a> {
     pub cancelled: bool,
     /// A failure was seen in the log.
     pub failing: bool,
+    /// The watcher said the work is done and the stop signal was sent for it.
+    pub finishing: bool,
 }
 
 impl<'a> StopSequence<'a> {
@@ -47,6 +49,7 @@ impl<'a> StopSequence<'a> {
             deadline: Instant::now() + Duration::from_secs(365 * 86400),
             cancelled: false,
             failing: false,
+            finishing: false,
         }
     }
 
@@ -68,16 +71,31 @@ impl<'a> StopSequence<'a> {
         if self.phase != Phase::Running {
             return;
         }
-        match self.job.stop_signal {
-            Some(sig) => {
-                match self.job.graceful {
-                    GracefulTarget::Group => signal_group(self.pid, sig),
-                    GracefulTarget::Leader => signal_pid(self.pid, sig),
-                }
-                self.wait(Phase::Graceful, self.sup.stop_grace);
-            }
-            None => self.terminate(),
+        if !self.graceful_stop() {
+            self.terminate();
         }
+    }
+
+    /// The watcher found the work done: the stop signal, as for a cancellation, but the
+    /// clean exit that follows is a success. Nothing for a job without a stop signal (it
+    /// runs to its own end).
+    pub fn finish(&mut self) {
+        if self.phase == Phase::Running && self.graceful_stop() {
+            self.finishing = true;
+        }
+    }
+
+    /// Send the job's stop signal and wait for it; false when the job has none.
+    fn graceful_stop(&mut self) -> bool {
+        let Some(sig) = self.job.stop_signal else {
+            return false;
+        };
+        match self.job.graceful {
+            GracefulTarget::Group => signal_group(self.pid, sig),
+            GracefulTarget::Leader => signal_pid(self.pid, sig),
+        }
+        self.wait(Phase::Graceful, self.sup.stop_grace);
+        true
     }
 
     /// Whether a second cancel would shorten the wait (the graceful wait of a cancelled run).

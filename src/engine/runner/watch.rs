@@ -46,6 +46,11 @@ pub enum LineEvent {
     Monitor(f64),
     /// The line shows that the run failed.
     Failure(Failure),
+    /// The program's work is done by the watcher's measure (e.g. a quantity it follows has
+    /// settled): the supervisor asks it to stop with its stop signal, and a clean exit then
+    /// counts as success ([`super::Finished::stopped_early`]). Ignored for a job without a
+    /// stop signal.
+    Done,
 }
 
 /// A failure recognised in a log: its typed cause (the watcher's own error type, reachable

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::cfd::foam::{CaseParams, MeshParams};
 use crate::cfd::forces::stub::StubConfig;
 use crate::cfd::geometry::WingGeometry;
-use crate::cfd::settle::SettleCriterion;
+use crate::cfd::settle::{SettleCriterion, StopperChoice};
 use crate::cfd::slopes::{EvalTimes, SlopeConfig};
 use crate::physics::morph::MorphSchedule;
 use crate::pipeline::model::THIN_AIRFOIL_SLOPE;
@@ -125,6 +125,9 @@ pub struct Execution {
     pub log_forces: bool,
     /// Binary field output.
     pub binary: bool,
+    /// Who ends the settle on its criterion (absent from the fingerprint when `auto`).
+    #[serde(default, skip_serializing_if = "StopperChoice::is_auto")]
+    pub settle_stopper: StopperChoice,
 }
 
 /// Where a canned run's force files come from.
@@ -169,6 +172,7 @@ impl CfdSetup {
             np: cfd.parallel.as_ref().map_or(1, |p| p.np),
             log_forces: cfd.solver.log_forces,
             binary: cfd.solver.binary,
+            settle_stopper: cfd.solver.settle_stopper,
         };
         let case = inputs.case_params(&execution);
         let window_s = cfd.slopes.window.unwrap_or(DEFAULT_WINDOW_S);
@@ -324,6 +328,7 @@ impl CfdInputs {
             n_procs: execution.np,
             log_forces: execution.log_forces,
             binary: execution.binary,
+            settle_stopper: execution.settle_stopper,
         }
     }
 

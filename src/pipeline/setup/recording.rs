@@ -69,13 +69,23 @@ fn differences(spec: &CfdInputs, recorded: &CfdInputs) -> Vec<String> {
         let vb = b.get(k).unwrap_or(&Value::Null);
         if !same(va, vb) {
             out.push(format!(
-                "cfd.{k}: spec {}, recording {}",
+                "cfd.{}: spec {}, recording {}",
+                spec_path(k),
                 show(va),
                 show(vb)
             ));
         }
     }
     out
+}
+
+/// The spec path of a resolved input: the settle criterion sits under `cfd.morph.settle`
+/// in a spec (`settle: {max, until}`), beside the morph in [`CfdInputs`].
+fn spec_path(key: &str) -> String {
+    match key.strip_prefix("morph.until") {
+        Some(rest) => format!("morph.settle.until{rest}"),
+        None => key.to_string(),
+    }
 }
 
 /// Equal values; numbers to 1e-12 relative (decimal round trips).
@@ -97,6 +107,7 @@ fn show(v: &Value) -> String {
                 x.to_string()
             }
         }
+        Value::Null => "not set".into(),
         other => other.to_string(),
     }
 }
@@ -136,6 +147,23 @@ mod tests {
             [
                 "cfd.wing.alpha_deg: spec 8.0, recording 4.0",
                 "cfd.wing.naca: spec \"2412\", recording \"0012\""
+            ]
+        );
+    }
+
+    #[test]
+    fn a_settle_criterion_is_named_by_its_spec_path() {
+        let spec = inputs("span_extension");
+        let mut other = spec.clone();
+        other.morph.until = Some(crate::cfd::settle::SettleCriterion {
+            lift_change: 1e-3,
+            over: 0.2,
+        });
+        assert_eq!(
+            differences(&other, &spec),
+            [
+                "cfd.morph.settle.until.lift_change: spec 0.001, recording not set",
+                "cfd.morph.settle.until.over: spec 0.2, recording not set"
             ]
         );
     }

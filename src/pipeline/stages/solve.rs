@@ -9,6 +9,7 @@ use serde_json::Value;
 
 use crate::cfd::foam::case::{self as foamcase, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS};
 use crate::cfd::foam::log::FoamLog;
+use crate::cfd::foam::settle_watch::SettleWatch;
 use crate::cfd::foam::version::SettleStopper;
 use crate::cfd::foam::{FoamCommand, Stage as FoamStage};
 use crate::cfd::settle::SettleCriterion;
@@ -216,12 +217,19 @@ impl Stage for Solve<'_> {
             let is_solver = cmd.app == case.names.steady_solver.app
                 || cmd.app == case.names.unsteady_solver.app;
             let span = is_solver.then_some((start, end));
-            let f = run_foam(&self.env, ctx, &cmd, span)?;
+            let f = if is_solver && self.stage == FoamStage::Settle {
+                let watch = case.settle_watch().map_err(failed)?;
+                run_foam_watched(&self.env, ctx, &cmd, span, watch)?
+            } else {
+                run_foam(&self.env, ctx, &cmd, span)?
+            };
             if is_solver {
                 last = Some(f);
             }
         }
-        let stopped_on_criterion = last.as_ref().is_some_and(stopped_by_run_time_control);
+        let stopped_on_criterion = last
+            .as_ref()
+            .is_some_and(|f| f.stopped_early || stopped_by_run_time_control(f));
         let last_time = last.and_then(|f| f.last_time);
         let reached = self.reached(ctx.name, dir, fields, end, last_time, stopped_on_criterion)?;
         let files: Vec<PathBuf> = reached
@@ -322,9 +330,7 @@ fn settle_outcome(
         lift_change: p.settle_until.map(|u| u.lift_change),
         over_s: p.settle_until.map(|u| u.over),
         criterion_met: met,
-        stopper: p
-            .settle_until
-            .map(|_| stopper_name(case.names.settle_stopper).into()),
+        stopper: p.settle_until.map(|_| stopper_name(case.stopper).into()),
         saved_s: saved,
         cl_morph_end: stop.map(|s| s.cl_morph_end),
         cl_tolerance: stop.map(|s| s.tolerance),
@@ -355,7 +361,23 @@ pub fn run_foam(
     cmd: &FoamCommand,
     span: Option<(f64, f64)>,
 ) -> Result<crate::engine::runner::Finished, StageError> {
-    let finished = ctx.run_job(&foam_job(env, ctx, cmd, span))?;
+    run_foam_watched(env, ctx, cmd, span, None)
+}
+
+/// [`run_foam`], its log read by `watch` (the settle's end on its criterion) instead of the
+/// plain OpenFOAM watcher when given.
+fn run_foam_watched(
+    env: &Env<'_>,
+    ctx: &StageContext,
+    cmd: &FoamCommand,
+    span: Option<(f64, f64)>,
+    watch: Option<SettleWatch>,
+) -> Result<crate::engine::runner::Finished, StageError> {
+    let mut job = foam_job(env, ctx, cmd, span);
+    if let Some(w) = watch {
+        job = job.watch(w);
+    }
+    let finished = ctx.run_job(&job)?;
     link_log(&cmd.cwd, &cmd.app, &finished.log);
     Ok(finished)
 }

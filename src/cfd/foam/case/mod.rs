@@ -38,7 +38,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::version::Names;
+use super::version::{Names, SettleStopper};
+use crate::cfd::settle::StopperChoice;
 
 pub use crate::cfd::foam::times::time_dirs;
 pub use check_mesh::check_mesh_log;
@@ -73,6 +74,8 @@ pub struct Case {
     pub layout: Layout,
     /// The domain sized from the parameters.
     pub domain: Domain,
+    /// Who ends the settle on its criterion: the version's choice, or the parameters'.
+    pub stopper: SettleStopper,
 }
 
 /// Patch of the wing skin and root cap (the `wing` solid of the STL).
@@ -86,21 +89,30 @@ impl Case {
     /// Validate the parameters and size the domain.
     pub fn new(params: CaseParams, names: Names, work: &Path) -> Result<Self, CaseError> {
         params.validate()?;
-        if params.settle_until.is_some()
-            && names.settle_stopper != super::version::SettleStopper::RunTimeControl
-        {
-            return Err(CaseError::Invalid {
-                field: "cfd.morph.settle.until",
-                message: "this OpenFOAM has no runTimeControl function object (ESI v1912 or later has it), and the program's own stop on the criterion is not built yet: give `cfd.morph.settle` as seconds".into(),
-            });
-        }
+        let stopper = stopper(params.settle_stopper, names.settle_stopper)?;
         let domain = domain(&params)?;
         Ok(Self {
             params,
             names,
             layout: Layout::new(work),
             domain,
+            stopper,
         })
+    }
+}
+
+/// Who ends the settle: `choice`, where the version (whose own stopper is `version`) allows.
+fn stopper(choice: StopperChoice, version: SettleStopper) -> Result<SettleStopper, CaseError> {
+    match (choice, version) {
+        (StopperChoice::Auto, v) => Ok(v),
+        (StopperChoice::Supervisor, _) => Ok(SettleStopper::Supervisor),
+        (StopperChoice::RunTimeControl, SettleStopper::RunTimeControl) => {
+            Ok(SettleStopper::RunTimeControl)
+        }
+        (StopperChoice::RunTimeControl, SettleStopper::Supervisor) => Err(CaseError::Invalid {
+            field: "cfd.solver.settle_stopper",
+            message: "`run_time_control`, but this OpenFOAM has no runTimeControl function object (ESI v1912 or later has it): use `auto` or `supervisor`".into(),
+        }),
     }
 }
 
@@ -111,16 +123,27 @@ pub(crate) mod tests {
     use crate::cfd::settle::SettleCriterion;
 
     #[test]
-    fn a_settle_criterion_needs_a_version_that_can_end_on_it() {
+    fn the_settle_stopper_follows_the_version_unless_chosen() {
         let mut p = CaseParams::smoke();
         p.settle_until = Some(SettleCriterion {
             lift_change: 1e-3,
             over: 0.005,
         });
-        assert!(case(p.clone()).is_ok());
-        let names = FoamVersion::parse("11").unwrap().names();
-        let e = Case::new(p, names, Path::new("runs/x")).unwrap_err();
-        assert!(e.to_string().starts_with("cfd.morph.settle.until: "), "{e}");
+        let on = |version: &str, p: &CaseParams| {
+            let names = FoamVersion::parse(version).unwrap().names();
+            Case::new(p.clone(), names, Path::new("runs/x")).map(|c| c.stopper)
+        };
+        assert_eq!(on("v1912", &p).unwrap(), SettleStopper::RunTimeControl);
+        assert_eq!(on("11", &p).unwrap(), SettleStopper::Supervisor);
+        p.settle_stopper = StopperChoice::Supervisor;
+        assert_eq!(on("v1912", &p).unwrap(), SettleStopper::Supervisor);
+        p.settle_stopper = StopperChoice::RunTimeControl;
+        assert_eq!(on("v2312", &p).unwrap(), SettleStopper::RunTimeControl);
+        let e = on("11", &p).unwrap_err();
+        assert!(
+            e.to_string().starts_with("cfd.solver.settle_stopper: "),
+            "{e}"
+        );
     }
 
     /// A v1912 case in `runs/x` (nothing is written).

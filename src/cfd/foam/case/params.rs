@@ -78,6 +78,9 @@ pub struct CaseParams {
     /// `writeFormat binary` for solver output (meshing is always ascii).
     #[serde(default)]
     pub binary: bool,
+    /// Who ends the settle on its criterion.
+    #[serde(default)]
+    pub settle_stopper: crate::cfd::settle::StopperChoice,
 }
 
 fn one_proc() -> u32 {
@@ -137,6 +140,7 @@ impl CaseParams {
             n_procs: 1,
             log_forces: false,
             binary: false,
+            settle_stopper: crate::cfd::settle::StopperChoice::Auto,
         }
     }
 

@@ -6,12 +6,17 @@
 use serde::Serialize;
 
 use super::{Case, CaseError};
+use crate::cfd::foam::settle_watch::SettleWatch;
 use crate::cfd::foam::version::SettleStopper;
 use crate::cfd::forces::{ForceQuery, read_case};
+#[cfg(doc)]
+use crate::cfd::settle::settled_at;
 
 /// What the `runTimeControl` entry of the settle's controlDict says.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SettleStop {
+    /// The lift (the `forces` function object's Fz) at the end of the morph, N.
+    pub lift_morph_end: f64,
     /// forceCoeffs' Cl at the end of the morph.
     pub cl_morph_end: f64,
     /// Absolute tolerance on Cl: `lift_change·|Cl(T)|`.
@@ -28,27 +33,50 @@ pub struct SettleStop {
 }
 
 impl Case {
-    /// The `runTimeControl` entry of the settle, when the settle has a criterion and the
-    /// version ends it by itself; reads Cl(T) from the morph's forces (so the morph must
-    /// have run).
+    /// The settle's stop on its criterion, when it has one; reads Cl(T) from the morph's
+    /// forces (so the morph must have run).
     pub fn settle_stop(&self) -> Result<Option<SettleStop>, CaseError> {
         let p = &self.params;
         let Some(until) = p.settle_until else {
             return Ok(None);
         };
-        if self.names.settle_stopper != SettleStopper::RunTimeControl {
-            return Ok(None);
-        }
         let lift = self.morph_end_lift()?;
         let q = 0.5 * p.density * p.speed * p.speed;
         let cl = lift / (q * p.geometry.planform_area());
         let n = until.window_steps(p.delta_t);
         Ok(Some(SettleStop {
+            lift_morph_end: lift,
             cl_morph_end: cl,
             tolerance: until.tolerance(cl),
             window: n as f64 * p.delta_t + 0.5 * p.delta_t,
             start_up: n as i64 - 3,
         }))
+    }
+
+    /// The `runTimeControl` entry of the settle's controlDict: the settle stop when OpenFOAM
+    /// ends the settle itself.
+    pub fn run_time_control(&self) -> Result<Option<SettleStop>, CaseError> {
+        match self.stopper {
+            SettleStopper::RunTimeControl => self.settle_stop(),
+            SettleStopper::Supervisor => Ok(None),
+        }
+    }
+
+    /// The log watcher of the settle's solver when the program ends the settle: it follows
+    /// the `forces` output and asks the solver to stop once [`settled_at`] holds.
+    pub fn settle_watch(&self) -> Result<Option<SettleWatch>, CaseError> {
+        if self.stopper != SettleStopper::Supervisor {
+            return Ok(None);
+        }
+        let (Some(stop), Some(until)) = (self.settle_stop()?, self.params.settle_until) else {
+            return Ok(None);
+        };
+        Ok(Some(SettleWatch::new(
+            &self.layout.unsteady,
+            self.params.morph_time,
+            until.window_steps(self.params.delta_t),
+            until.tolerance(stop.lift_morph_end),
+        )))
     }
 
     /// The lift (Fz of the `forces` function object) at the end of the morph, N.

@@ -54,7 +54,7 @@ impl Case {
                     self.params.morph_time + self.params.settle_time
                 };
                 let stop = match stage {
-                    Stage::Settle => self.settle_stop()?,
+                    Stage::Settle => self.run_time_control()?,
                     _ => None,
                 };
                 out.extend(self.common(u, false, end, stop.as_ref())?);
