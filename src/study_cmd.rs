@@ -57,9 +57,6 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
             jobs,
             ..
         } => {
-            if *json {
-                bail!("--json is not available for studies; read results/cases.csv");
-            }
             let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
             let opts = StudyOptions {
                 force: force.clone(),
@@ -67,7 +64,7 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
                 jobs: jobs.map_or(0, |j| j as usize),
                 catch_signals: true,
             };
-            run(&s, &opts, *quiet)?;
+            run(&s, &opts, *quiet, *json)?;
         }
         Command::Status { work, aero, .. } => {
             let s = prepare(&study, file, work, aero, None)?;
@@ -139,8 +136,10 @@ fn prepare(
         .with_context(|| file.display().to_string())
 }
 
-/// Run the study and print its key numbers.
-fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool) -> Result<()> {
+/// Run the study and print its key numbers: a table, or with `json` one JSON document on
+/// stdout (the study, and per case its values, status, work directory and per variant the
+/// lowest flutter speed during the morph and the settled one).
+fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool, json: bool) -> Result<()> {
     let t0 = std::time::Instant::now();
     let progress: Box<dyn std::io::Write + Send> = if quiet {
         Box::new(std::io::sink())
@@ -150,37 +149,108 @@ fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool) -> Result<()> {
     let statuses = s
         .run(opts, progress)
         .with_context(|| format!("study `{}` failed", s.name))?;
-    if quiet {
-        return Ok(());
+    let keys: Vec<Vec<KeyNumbers>> = s
+        .cases
+        .iter()
+        .zip(&statuses)
+        .map(|(c, st)| key_numbers(c, st))
+        .collect();
+    if json {
+        print_json(s, &statuses, &keys, t0.elapsed().as_secs_f64())?;
+    } else if !quiet {
+        print_table(s, &statuses, &keys);
+        println!(
+            "{}: {} case(s) in {:.2} s; results in {}",
+            s.name,
+            s.cases.len(),
+            t0.elapsed().as_secs_f64(),
+            s.root.join("results").display()
+        );
     }
+    Ok(())
+}
+
+/// One variant's key numbers of a case, m/s.
+#[derive(Debug, serde::Serialize)]
+struct KeyNumbers {
+    variant: String,
+    lowest_flutter_speed_morph_m_s: Option<f64>,
+    settled_flutter_speed_m_s: Option<f64>,
+}
+
+/// The key numbers of each variant of a case that is done (none otherwise).
+fn key_numbers(c: &CaseRun, status: &CaseStatus) -> Vec<KeyNumbers> {
+    if *status != CaseStatus::Done {
+        return Vec::new();
+    }
+    let rows: Vec<pipeline::results::FlutterTimeRow> =
+        pipeline::results::read_rows(&c.pipeline.work().join("results")).unwrap_or_default();
+    let mut variants: Vec<String> = Vec::new();
+    for r in &rows {
+        if !variants.contains(&r.variant) {
+            variants.push(r.variant.clone());
+        }
+    }
+    variants
+        .into_iter()
+        .map(|v| {
+            let (lo, settled) = pipeline::study::combine::key_numbers(&rows, &v);
+            KeyNumbers {
+                variant: v,
+                lowest_flutter_speed_morph_m_s: lo,
+                settled_flutter_speed_m_s: settled,
+            }
+        })
+        .collect()
+}
+
+fn print_table(s: &StudyRun, statuses: &[CaseStatus], keys: &[Vec<KeyNumbers>]) {
     println!(
         "{:<40} {:<10} {:<18} {:>14} {:>14}",
         "case", "status", "variant", "min V_F morph", "settled V_F"
     );
-    for (c, st) in s.cases.iter().zip(&statuses) {
-        let rows: Vec<pipeline::results::FlutterTimeRow> = if *st == CaseStatus::Done {
-            pipeline::results::read_rows(&c.pipeline.work().join("results")).unwrap_or_default()
-        } else {
-            Vec::new()
-        };
-        let first = rows.first().map(|r| r.variant.clone()).unwrap_or_default();
-        let (lo, settled) = pipeline::study::combine::key_numbers(&rows, &first);
-        let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
+    let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.2}"));
+    for ((c, st), k) in s.cases.iter().zip(statuses).zip(keys) {
+        let first = k.first();
         println!(
             "{:<40} {:<10} {:<18} {:>14} {:>14}",
             c.id,
             st.word(),
-            first,
-            f(lo),
-            f(settled)
+            first.map_or("", |k| k.variant.as_str()),
+            f(first.and_then(|k| k.lowest_flutter_speed_morph_m_s)),
+            f(first.and_then(|k| k.settled_flutter_speed_m_s))
         );
     }
-    println!(
-        "{}: {} case(s) in {:.2} s; results in {}",
-        s.name,
-        s.cases.len(),
-        t0.elapsed().as_secs_f64(),
-        s.root.join("results").display()
-    );
+}
+
+fn print_json(
+    s: &StudyRun,
+    statuses: &[CaseStatus],
+    keys: &[Vec<KeyNumbers>],
+    seconds: f64,
+) -> Result<()> {
+    let cases: Vec<serde_json::Value> = s
+        .cases
+        .iter()
+        .zip(statuses)
+        .zip(keys)
+        .map(|((c, st), k)| {
+            serde_json::json!({
+                "case": c.id,
+                "values": c.values.iter().cloned().collect::<serde_json::Map<_, _>>(),
+                "status": st.word(),
+                "work_dir": c.pipeline.work(),
+                "variants": k,
+            })
+        })
+        .collect();
+    let v = serde_json::json!({
+        "study": s.name,
+        "work_dir": s.root,
+        "results": s.root.join("results"),
+        "seconds": seconds,
+        "cases": cases,
+    });
+    println!("{}", serde_json::to_string_pretty(&v)?);
     Ok(())
 }

@@ -338,7 +338,32 @@ impl StudyRun {
         for (c, s) in self.cases.iter().zip(self.statuses()?) {
             out.push_str(&format!("{}: {}\n", c.id, s.text()));
         }
+        for store in &self.share.stores {
+            out.push_str(&self.store_line(store)?);
+        }
         Ok(out)
+    }
+
+    /// A shared store's status line: `shared/<dir>: done (geometry, mesh; for 2 cases: a, b)`.
+    fn store_line(&self, store: &share::Store) -> Result<String, StudyError> {
+        let done = share::has_chain(&store.dir, &store.chain)?;
+        let stages: Vec<&str> = store.chain.iter().map(|(s, _)| s.as_str()).collect();
+        let members: Vec<&str> = store
+            .members
+            .iter()
+            .map(|&i| self.cases[i].id.as_str())
+            .collect();
+        let name = store
+            .dir
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        Ok(format!(
+            "shared/{name}: {} ({}; for {} cases: {})\n",
+            if done { "done" } else { "to run" },
+            stages.join(", "),
+            members.len(),
+            members.join(", ")
+        ))
     }
 
     /// Remove the stores in `<work>/shared/` that no case of the study needs any more (their

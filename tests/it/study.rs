@@ -250,12 +250,45 @@ fn cases_with_the_same_force_history_share_it() {
         "--work-dir",
         work.to_str().unwrap(),
     ]);
-    assert_eq!(
-        text(&st.stdout).matches(": done\n").count(),
-        4,
-        "{}",
-        describe(&st)
-    );
+    let table = text(&st.stdout);
+    assert_eq!(table.matches(": done\n").count(), 4, "{}", describe(&st));
+    // The stores too: one per duration, done, each for the two structures.
+    let store_lines: Vec<&str> = table.lines().filter(|l| l.starts_with("shared/")).collect();
+    assert_eq!(store_lines.len(), 2, "{table}");
+    for l in &store_lines {
+        assert!(l.contains(": done (forces, slopes; for 2 cases: "), "{l}");
+    }
+
+    // --json: the key numbers of cases.csv, per case, as one document on stdout.
+    let o = pipeline(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--work-dir",
+        work.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", describe(&o));
+    let v: serde_json::Value = serde_json::from_str(&text(&o.stdout)).unwrap();
+    let (h, rows) = csv(&work.join("results/cases.csv"));
+    let cases = v["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), rows.len());
+    for (c, r) in cases.iter().zip(&rows) {
+        assert_eq!(c["case"], r[col(&h, "case")].as_str());
+        assert_eq!(c["status"], "done");
+        let k = &c["variants"][0];
+        let settled = r[col(
+            &h,
+            &format!(
+                "{}.settled_flutter_speed_m_s",
+                k["variant"].as_str().unwrap()
+            ),
+        )]
+        .parse::<f64>()
+        .unwrap();
+        assert!(
+            (k["settled_flutter_speed_m_s"].as_f64().unwrap() - settled).abs() < 1e-9 * settled
+        );
+    }
 }
 
 /// `pipeline validate` on `text`: (success, stderr).
