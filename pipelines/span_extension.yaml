@@ -9,7 +9,7 @@
 # telescopic box beam on the CFD wing's planform (chord 0.6 m, baseline semi-span 1.5 m);
 # p(t) = S(t)/S0 - 1 drives its three sections during the morph.
 #
-# Workstation mesh: about 42k cells, about 10 minutes serial on 2 cores.
+# Workstation mesh: about 40k cells, about 10 minutes serial on 2 cores.
 # Quick start without OpenFOAM: pipeline run pipelines/span_extension.yaml --aero canned
 name: span_extension
 description: Span extension 1.5 -> 2.0 m in 0.8 s, then 2.2 s of settling; flutter from CFD lift-curve slopes

@@ -536,7 +536,7 @@ fn smoke_lift_grows_with_span_and_flutter_speeds_are_finite() {
 /// 4.49-4.50 /rad, i.e. +107 % to +112 %. The smoke mesh has cells of 0.45/8 = 56 mm at the
 /// wall, less than one per thickness of the 72 mm thick section, and the steady lift is
 /// already converged at that value (145 N); the workstation mesh c1 gives about 3.4 /rad
-/// (-23 %, notes §1). With `mesh: {preset: smoke, surface_level: 4}` (12 777 cells, 28 mm
+/// (-23 %, notes §1). With `mesh: {preset: smoke, surface_level: 4}` (12 777 cells before the refinement box was trimmed, 28 mm
 /// wall cells, the rest unchanged) the slope is 4.35-4.46 /rad, -0.9 % to -3.1 %, and this
 /// file then takes ~31 s instead of ~18 s. The assertion stays at 25 %; the test is ignored
 /// until the smoke case is fine enough to meet it.
