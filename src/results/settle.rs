@@ -21,11 +21,15 @@ pub struct SettleOutcome {
     pub stopper: Option<String>,
     /// Simulated time saved, `max_end_time_s − end_time_s`, s.
     pub saved_s: f64,
-    /// forceCoeffs' Cl at the end of the morph (fixed reference area), when runTimeControl
-    /// tests the criterion.
+    /// forceCoeffs' Cl at the end of the morph (fixed reference area), when the settle has a
+    /// criterion.
     pub cl_morph_end: Option<f64>,
     /// The absolute tolerance on that Cl, `lift_change·|Cl(T)|`.
     pub cl_tolerance: Option<f64>,
+    /// The first settled step, when the program (`supervisor`) ended the settle: its stop
+    /// lands a few steps later, at `end_time_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settled_at_s: Option<f64>,
 }
 
 impl SettleOutcome {
@@ -36,9 +40,15 @@ impl SettleOutcome {
             _ => "no criterion".into(),
         };
         if self.criterion_met {
+            let stopped = match self.settled_at_s {
+                Some(t) if t != self.end_time_s => {
+                    format!("{t} s ({criterion}), stopped at t = {} s", self.end_time_s)
+                }
+                _ => format!("{} s ({criterion})", self.end_time_s),
+            };
             format!(
-                "settled at t = {} s ({criterion}), {} s of the {} s maximum saved",
-                self.end_time_s, self.saved_s, self.max_end_time_s
+                "settled at t = {stopped}, {} s of the {} s maximum saved",
+                self.saved_s, self.max_end_time_s
             )
         } else if self.lift_change.is_some() {
             format!(

@@ -1418,6 +1418,12 @@ fn the_supervisor_ends_the_settle_where_openfoam_cannot() {
         "settled at {expected} s by the reference, the supervisor stopped at {end} s"
     );
     eprintln!("settled at {expected} s; the supervisor's stop ended the settle at {end} s");
+    assert_eq!(s["settled_at_s"].as_f64(), Some(expected), "{s}");
+    let page = std::fs::read_to_string(work.join("results/report.html")).unwrap();
+    assert!(
+        page.contains(&format!("settled at t = {expected} s")),
+        "report.html"
+    );
 
     let (t, lift) = settle_lift(&work);
     assert_eq!(

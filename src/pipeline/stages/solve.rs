@@ -3,6 +3,7 @@
 //! the latest complete time directory on the write grid.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -212,17 +213,17 @@ impl Stage for Solve<'_> {
         } else {
             case.commands(self.stage)
         };
+        let watch = match self.stage {
+            FoamStage::Settle => case.settle_watch().map_err(failed)?.map(Arc::new),
+            _ => None,
+        };
         let mut last = None;
         for cmd in cmds {
             let is_solver = cmd.app == case.names.steady_solver.app
                 || cmd.app == case.names.unsteady_solver.app;
             let span = is_solver.then_some((start, end));
-            let f = if is_solver && self.stage == FoamStage::Settle {
-                let watch = case.settle_watch().map_err(failed)?;
-                run_foam_watched(&self.env, ctx, &cmd, span, watch)?
-            } else {
-                run_foam(&self.env, ctx, &cmd, span)?
-            };
+            let watched = watch.clone().filter(|_| is_solver);
+            let f = run_foam_watched(&self.env, ctx, &cmd, span, watched)?;
             if is_solver {
                 last = Some(f);
             }
@@ -243,7 +244,11 @@ impl Stage for Solve<'_> {
             .into_iter()
             .collect();
         let settle = match (self.stage, reached) {
-            (FoamStage::Settle, Some(t)) => Some(settle_outcome(case, t, stopped_on_criterion)?),
+            (FoamStage::Settle, Some(t)) => {
+                let mut s = settle_outcome(case, t, stopped_on_criterion)?;
+                s.settled_at_s = watch.as_ref().and_then(|w| w.settled());
+                Some(s)
+            }
             _ => None,
         };
         if let Some(s) = &settle {
@@ -334,6 +339,7 @@ fn settle_outcome(
         saved_s: saved,
         cl_morph_end: stop.map(|s| s.cl_morph_end),
         cl_tolerance: stop.map(|s| s.tolerance),
+        settled_at_s: None,
     })
 }
 
@@ -371,11 +377,11 @@ fn run_foam_watched(
     ctx: &StageContext,
     cmd: &FoamCommand,
     span: Option<(f64, f64)>,
-    watch: Option<SettleWatch>,
+    watch: Option<Arc<SettleWatch>>,
 ) -> Result<crate::engine::runner::Finished, StageError> {
     let mut job = foam_job(env, ctx, cmd, span);
     if let Some(w) = watch {
-        job = job.watch(w);
+        job.watcher = Some(w);
     }
     let finished = ctx.run_job(&job)?;
     link_log(&cmd.cwd, &cmd.app, &finished.log);
