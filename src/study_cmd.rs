@@ -183,8 +183,12 @@ fn key_numbers(c: &CaseRun, status: &CaseStatus) -> Vec<KeyNumbers> {
     if *status != CaseStatus::Done {
         return Vec::new();
     }
+    let results = c.pipeline.work().join("results");
     let rows: Vec<pipeline::results::FlutterTimeRow> =
-        pipeline::results::read_rows(&c.pipeline.work().join("results")).unwrap_or_default();
+        pipeline::results::read_rows(&results).unwrap_or_default();
+    if rows.is_empty() {
+        return analytical_key_numbers(&results);
+    }
     let mut variants: Vec<String> = Vec::new();
     for r in &rows {
         if !variants.contains(&r.variant) {
@@ -202,6 +206,30 @@ fn key_numbers(c: &CaseRun, status: &CaseStatus) -> Vec<KeyNumbers> {
             }
         })
         .collect()
+}
+
+/// An analytical case's key numbers: per variant the lowest flutter speed over its morph
+/// states and the flutter speed of its last (most extended) state.
+fn analytical_key_numbers(results: &Path) -> Vec<KeyNumbers> {
+    let rows: Vec<pipeline::results::SummaryRow> =
+        pipeline::results::read_rows(results).unwrap_or_default();
+    let mut out: Vec<KeyNumbers> = Vec::new();
+    for r in &rows {
+        if !out.iter().any(|k| k.variant == r.variant) {
+            let mine = rows.iter().filter(|x| x.variant == r.variant);
+            let lowest = mine
+                .clone()
+                .filter_map(|x| x.flutter_speed_m_s)
+                .min_by(f64::total_cmp);
+            let last = mine.max_by(|a, b| a.p.total_cmp(&b.p));
+            out.push(KeyNumbers {
+                variant: r.variant.clone(),
+                lowest_flutter_speed_morph_m_s: lowest,
+                settled_flutter_speed_m_s: last.and_then(|x| x.flutter_speed_m_s),
+            });
+        }
+    }
+    out
 }
 
 fn print_table(s: &StudyRun, statuses: &[CaseStatus], keys: &[Vec<KeyNumbers>]) {

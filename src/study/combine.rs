@@ -87,7 +87,14 @@ pub fn write_all(study: &StudyRun, statuses: &[CaseStatus]) -> Result<(), Combin
         })
         .collect::<Result<Vec<_>, _>>()?;
     let variants = variants(&results);
-    let cases = cases_table(study, statuses, &results, &variants);
+    let mut cases = cases_table(study, statuses, &results, &variants);
+    let summaries: Vec<_> = study
+        .cases
+        .iter()
+        .zip(statuses)
+        .map(|(c, s)| super::analytical::read(c.pipeline.work(), s))
+        .collect::<Result<_, _>>()?;
+    super::analytical::add_columns(&mut cases, &summaries);
     write_table(&dir.join("cases.csv"), &cases)?;
     write_table(
         &dir.join("study.csv"),
@@ -96,7 +103,20 @@ pub fn write_all(study: &StudyRun, statuses: &[CaseStatus]) -> Result<(), Combin
     if !study.pairs.is_empty() {
         write_table(&dir.join("alpha_pairs.csv"), &pairs_table(study, &pairs))?;
     }
-    let figures = super::figures::write(study, &results_view(&results), &pairs_view(&pairs), &dir)?;
+    let mut figures =
+        super::figures::write(study, &results_view(&results), &pairs_view(&pairs), &dir)?;
+    for k in 0..study.paths.len() {
+        if let Some(fig) = super::analytical::key_plot(study, &summaries, k) {
+            let stem = format!("key_vs_{}", study.paths[k].replace(['.', '[', ']'], "_"));
+            figures.push(figure(
+                &dir,
+                &stem,
+                &format!("Key numbers against {}", study.paths[k]),
+                "Lowest flutter and divergence speeds over each analytical case's morph states (first aerodynamic variant).",
+                &fig,
+            )?);
+        }
+    }
     let done = statuses.iter().filter(|s| **s == CaseStatus::Done).count();
     let notes = vec![
         format!(

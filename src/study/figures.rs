@@ -160,7 +160,7 @@ fn key_plot(study: &StudyRun, cases: &[CaseView<'_>], k: usize) -> Option<XyPlot
 }
 
 /// Distinct items in order of first appearance.
-fn distinct<T: PartialEq>(items: impl Iterator<Item = T>) -> Vec<T> {
+pub(super) fn distinct<T: PartialEq>(items: impl Iterator<Item = T>) -> Vec<T> {
     let mut out: Vec<T> = Vec::new();
     for x in items {
         if !out.contains(&x) {
@@ -181,7 +181,7 @@ pub fn case_label(study: &StudyRun, i: usize) -> String {
 }
 
 /// The varied values of case `i` except the `k`-th.
-fn group_label(study: &StudyRun, k: usize, i: usize) -> String {
+pub(super) fn group_label(study: &StudyRun, k: usize, i: usize) -> String {
     study.cases[i]
         .values
         .iter()
@@ -212,7 +212,7 @@ fn value_with_unit(path: &str, v: &Value) -> String {
 }
 
 /// The last segment of a path and the unit its name implies.
-fn label_and_unit(path: &str) -> (String, &'static str) {
+pub(super) fn label_and_unit(path: &str) -> (String, &'static str) {
     let name = path.rsplit('.').next().unwrap_or(path).to_string();
     let unit = if name.ends_with("_deg") {
         "°"

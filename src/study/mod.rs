@@ -7,6 +7,7 @@
 //! - [`schedule`]: the cases on worker threads within a core budget, with progress;
 //! - [`combine`]: the combined CSVs, figures and report in `<work>/results/`.
 
+mod analytical;
 pub mod combine;
 mod figures;
 pub mod gci;

@@ -477,3 +477,53 @@ fn smoke_study_meshes_and_initialises_once_with_openfoam() {
     let status = col(&h, "status");
     assert!(rows.iter().all(|r| r[status] == "done"), "{rows:?}");
 }
+
+/// A study of an analytical pipeline (Goland's wing over the air density): `cases.csv` carries
+/// each case's lowest flutter speed, its frequency and the lowest divergence speed, equal to
+/// the minimum over the case's own `flutter_summary.csv` (read here independently); thinner
+/// air flutters faster; the key-number figure is drawn.
+#[test]
+fn an_analytical_study_reports_each_cases_flutter_speed() {
+    let d = scratch("study_analytical");
+    let base = std::fs::read_to_string(shipped("goland")).unwrap();
+    let spec = d.path().join("goland_density.yaml");
+    std::fs::write(
+        &spec,
+        format!("{base}\nstudy:\n  vary:\n    flight.density: [0.9, 1.225]\n"),
+    )
+    .unwrap();
+    let work = d.path().join("w");
+    run_ok(&spec, &work, &[]);
+    let (h, rows) = csv(&work.join("results/cases.csv"));
+    let speed = col(&h, "theodorsen.lowest_flutter_speed_m_s");
+    let freq = col(&h, "theodorsen.flutter_frequency_hz");
+    col(&h, "theodorsen.lowest_divergence_speed_m_s");
+    let mut speeds = Vec::new();
+    for r in &rows {
+        let (sh, srows) = csv(&work
+            .join(&r[col(&h, "work_dir")])
+            .join("results/flutter_summary.csv"));
+        let (vf, fq) = (
+            col(&sh, "flutter_speed_m_s"),
+            col(&sh, "flutter_frequency_hz"),
+        );
+        let best = srows
+            .iter()
+            .filter(|s| !s[vf].is_empty())
+            .min_by(|a, b| {
+                a[vf]
+                    .parse::<f64>()
+                    .unwrap()
+                    .total_cmp(&b[vf].parse().unwrap())
+            })
+            .unwrap();
+        assert_eq!(r[speed], best[vf], "{r:?}");
+        assert_eq!(r[freq], best[fq], "{r:?}");
+        speeds.push(r[speed].parse::<f64>().unwrap());
+    }
+    assert!(
+        speeds[0] > speeds[1],
+        "ρ 0.9 flutters above ρ 1.225: {speeds:?}"
+    );
+    assert!(work.join("results/key_vs_flight_density.svg").is_file());
+}
