@@ -32,6 +32,10 @@ pub struct CfdSpec {
     pub mesh: MeshSpec,
     /// Solver settings.
     pub solver: CfdSolverSpec,
+    /// What the CFD simulates: `full` (default: mesh, steady initialisation, morph, settle) or
+    /// `steady` (mesh and steady initialisation only; the results hold the state at t = 0).
+    #[serde(default, skip_serializing_if = "CfdRun::is_full")]
+    pub run: CfdRun,
     /// MPI decomposition (default serial).
     #[serde(default)]
     pub parallel: Option<ParallelSpec>,
@@ -42,6 +46,25 @@ pub struct CfdSpec {
     /// difference is an error: the CFD slope would be applied to another wing or air).
     #[serde(default)]
     pub differs_on_purpose: Vec<CrossCheck>,
+}
+
+/// What the CFD stages simulate.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CfdRun {
+    /// Mesh, steady initialisation, morph and settle.
+    #[default]
+    Full,
+    /// Mesh and steady initialisation only: the state at t = 0 (a mesh study of the steady
+    /// lift needs no morph).
+    Steady,
+}
+
+impl CfdRun {
+    /// Whether this is the default, full chain.
+    pub fn is_full(&self) -> bool {
+        *self == CfdRun::Full
+    }
 }
 
 /// A quantity that the `cfd` section and the rest of the spec both give.
@@ -209,6 +232,10 @@ pub struct MeshSpec {
     /// Boundary layers on wing and tip.
     #[serde(default)]
     pub layers: Option<u32>,
+    /// Systematic refinement level L ≥ 1 (default 1: the preset's mesh): every cell dimension
+    /// divided by √2^(L − 1) (background, surface, transition bands and prism layers together).
+    #[serde(default)]
+    pub refinement: Option<f64>,
 }
 
 /// Mesh presets.
@@ -262,6 +289,8 @@ pub struct SlopesSpec {
 
 /// Most mesh refinement levels.
 const MAX_LEVEL: u32 = 8;
+/// Highest systematic refinement level `cfd.mesh.refinement` (cell sizes ÷ 8, cells × ~512).
+const MAX_REFINEMENT: f64 = 7.0;
 
 /// `step` divides `total` into a whole number (≥ 1) of steps, within 1e-9 relative.
 fn divides(step: f64, total: f64) -> bool {
@@ -543,6 +572,16 @@ impl MeshSpec {
                 v.is_none_or(|v| v <= MAX_LEVEL),
                 f,
                 format!("expected at most {MAX_LEVEL}"),
+            );
+        }
+        if let Some(l) = self.refinement {
+            c.require(
+                l.is_finite() && (1.0..=MAX_REFINEMENT).contains(&l),
+                "cfd.mesh.refinement",
+                format!(
+                    "expected a refinement level between 1 (the preset's mesh) and {MAX_REFINEMENT} (cell sizes ÷ {:.0}), found {l}",
+                    crate::cfd::foam::case::refinement_factor(MAX_REFINEMENT)
+                ),
             );
         }
     }

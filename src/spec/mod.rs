@@ -29,8 +29,8 @@ use serde::{Deserialize, Serialize};
 
 pub use aero::{AeroModel, AeroSpec, LiftSlopeSpec, TheodorsenFunction};
 pub use cfd::{
-    AeroBackend, CfdMorphSpec, CfdSolverSpec, CfdSpec, CfdWingSpec, FlowSpec, MeshPreset, MeshSpec,
-    ParallelSpec, SettleSpec, SettleUntil, SlopesSpec,
+    AeroBackend, CfdMorphSpec, CfdRun, CfdSolverSpec, CfdSpec, CfdWingSpec, FlowSpec, MeshPreset,
+    MeshSpec, ParallelSpec, SettleSpec, SettleUntil, SlopesSpec,
 };
 pub use error::{SpecError, SpecErrors};
 pub use flight::{FlightSpec, FlutterSettingsSpec, MorphSpec};

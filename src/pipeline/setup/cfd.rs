@@ -13,7 +13,7 @@ use crate::cfd::settle::SettleCriterion;
 use crate::cfd::slopes::{EvalTimes, SlopeConfig};
 use crate::physics::morph::MorphSchedule;
 use crate::pipeline::model::THIN_AIRFOIL_SLOPE;
-use crate::spec::{AeroBackend, CfdSpec, MeshPreset};
+use crate::spec::{AeroBackend, CfdRun, CfdSpec, MeshPreset};
 
 /// Surface panels along the chord and the span when the spec gives none.
 const DEFAULT_PANELS: (usize, usize) = (60, 30);
@@ -103,6 +103,18 @@ pub struct MeshInputs {
     pub box_level: u32,
     /// Boundary layers on wing and tip.
     pub layers: u32,
+    /// Systematic refinement level (1: the values above as they are; absent from the
+    /// serialisation at 1, so unrefined fingerprints and recordings stay as they were).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub refinement: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 /// `cfd.solver` resolved: the settings that shape the solution.
@@ -140,6 +152,8 @@ pub struct Recording {
 pub struct CfdSetup {
     /// Where the force histories come from (the spec's, or the command line's override).
     pub backend: AeroBackend,
+    /// What the CFD simulates: the full chain or the steady state alone (`cfd.run`).
+    pub run: CfdRun,
     /// The resolved physics inputs.
     pub inputs: CfdInputs,
     /// The execution settings.
@@ -178,6 +192,7 @@ impl CfdSetup {
             .unwrap_or(inputs.morph.duration / DEFAULT_EVALUATIONS_PER_MORPH);
         let mut setup = CfdSetup {
             backend: backend.unwrap_or(cfd.backend),
+            run: cfd.run,
             recording: Recording {
                 dir: recording_dir(cfd.recording.as_deref(), name, spec_dir),
             },
@@ -266,6 +281,7 @@ impl CfdInputs {
                 feature_level: m.feature_level.unwrap_or(preset.feature_level),
                 box_level: m.box_level.unwrap_or(preset.box_level),
                 layers: m.layers.unwrap_or(preset.layers),
+                refinement: m.refinement.unwrap_or(1.0),
             },
             solver: SolverInputs {
                 init_iterations: cfd.solver.init_iterations,
@@ -316,6 +332,7 @@ impl CfdInputs {
                 feature_level: m.feature_level,
                 box_level: m.box_level,
                 layers: m.layers,
+                refinement: m.refinement,
                 ..preset
             },
             steady_iterations: self.solver.init_iterations,

@@ -217,7 +217,8 @@ pub fn time_step_count(cfd: &CfdSetup) -> f64 {
 fn cells(cfd: &CfdSetup) -> Option<Work> {
     let d = domain(&cfd.case).ok()?;
     let mesh = &cfd.case.mesh;
-    let h = mesh.cell_size;
+    // The refined background cell (cfd.mesh.refinement divides every cell dimension by f).
+    let h = mesh.cell_size / mesh.factor();
     let background: f64 = d.cells.iter().map(|&n| n as f64).product();
     // The refinement box, split box_level times: each background cell becomes 8^L.
     let box_volume: f64 = (0..3).map(|k| d.box_hi[k] - d.box_lo[k]).product();
@@ -225,7 +226,7 @@ fn cells(cfd: &CfdSetup) -> Option<Work> {
     // Both sides of the extended wing at the surface level, each face with its layers.
     let face = h / 2f64.powi(mesh.surface_level as i32);
     let area = 2.0 * cfd.case.span_end * cfd.inputs.mean_chord();
-    let surface_cells = area / (face * face) * f64::from(1 + mesh.layers);
+    let surface_cells = area / (face * face) * f64::from(1 + mesh.refined_layers());
     let refinement = (background + box_cells + surface_cells) / background;
     Some(Work {
         what: "CFD cells",

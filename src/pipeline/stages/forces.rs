@@ -11,14 +11,14 @@ use serde_json::Value;
 use crate::cfd::forces::canned::Recording;
 use crate::cfd::forces::source::{ForceSource, OpenFoamCase, Origin};
 use crate::cfd::forces::stub::{Stub, StubConfig};
-use crate::cfd::forces::{RunTimes, SteadyForce};
+use crate::cfd::forces::{RunTimes, SteadyForce, read_case};
 use crate::cfd::slopes;
 use crate::engine::fingerprint::{canonical_json, sha256_hex, sha256_hex_of};
 use crate::engine::{Outputs, Stage, StageContext, StageError};
 use crate::physics::morph::MorphSchedule;
 use crate::pipeline::setup::CfdSetup;
 use crate::results::ForceRow;
-use crate::spec::AeroBackend;
+use crate::spec::{AeroBackend, CfdRun};
 
 use super::{Env, SolveOutput, failed, inputs_under};
 
@@ -34,6 +34,9 @@ struct Inputs<'a> {
     source: Source<'a>,
     coverage: RunTimes,
     lift: LiftInputs<'a>,
+    /// `steady`: the state at t = 0 alone (absent for the full chain, as before).
+    #[serde(skip_serializing_if = "CfdRun::is_full")]
+    run: CfdRun,
 }
 
 /// The source of the history, by backend (a recording by its content, not its path).
@@ -95,8 +98,9 @@ impl Stage for Forces<'_> {
         "forces"
     }
     fn deps(&self) -> &[&str] {
-        match self.env.setup.cfd.as_ref().map(|c| c.backend) {
-            Some(AeroBackend::Openfoam) => &["settle"],
+        match self.env.setup.cfd.as_ref().map(|c| (c.backend, c.run)) {
+            Some((AeroBackend::Openfoam, CfdRun::Full)) => &["settle"],
+            Some((AeroBackend::Openfoam, CfdRun::Steady)) => &["init"],
             _ => &[],
         }
     }
@@ -125,11 +129,15 @@ impl Stage for Forces<'_> {
                 source,
                 coverage: run_times(cfd),
                 lift,
+                run: cfd.run,
             },
         )
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {
         let cfd = self.env.cfd()?;
+        if cfd.run == CfdRun::Steady {
+            return self.run_steady(cfd);
+        }
         // Read what the run needs (up to its end time, bounded per file), then check that
         // every phase is covered without a gap.
         let run = reached_times(cfd, ctx)?;
@@ -171,6 +179,46 @@ impl Stage for Forces<'_> {
             last_time: history.time.last().copied(),
             warnings,
             origin: serde_json::to_value(&sourced.origin).map_err(StageError::Outputs)?,
+        };
+        Ok(Outputs::of(&out)?.with_files([path]))
+    }
+}
+
+impl Forces<'_> {
+    /// `cfd.run: steady`: the steady state at t = 0 alone (the steady case's last SIMPLE
+    /// iteration, a recording's `steady/`, the stub's t = 0), one row of `forces.csv`.
+    fn run_steady(&self, cfd: &CfdSetup) -> Result<Outputs, StageError> {
+        let query = run_times(cfd).query();
+        let (steady, origin) = match cfd.backend {
+            AeroBackend::Openfoam => {
+                let dir = &self.env.case()?.layout.steady;
+                let history = read_case(dir, &SteadyForce::query(&query)).map_err(failed)?;
+                let origin = Origin::Openfoam {
+                    case_dir: dir.clone(),
+                };
+                (SteadyForce::last_of(&history).map_err(failed)?, origin)
+            }
+            _ => {
+                let sourced = self.source()?.read(&query).map_err(failed)?;
+                (sourced.steady, sourced.origin)
+            }
+        };
+        let steady = steady.ok_or_else(|| {
+            StageError::Failed(
+                "cfd.run is `steady` but the source has no steady force history (steady/postProcessing/)"
+                    .into(),
+            )
+        })?;
+        let rows = vec![slopes::initial_row(&steady, &cfd.slopes).map_err(failed)?];
+        let path = crate::results::write_rows(&self.env.results_dir(), &rows).map_err(failed)?;
+        let out = ForcesOutput {
+            rows: 0,
+            segments: 0,
+            initial: Some(steady),
+            first_time: None,
+            last_time: None,
+            warnings: vec![],
+            origin: serde_json::to_value(&origin).map_err(StageError::Outputs)?,
         };
         Ok(Outputs::of(&out)?.with_files([path]))
     }

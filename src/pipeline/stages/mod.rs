@@ -7,7 +7,8 @@
 //! An analytical pipeline: `flutter → report`. A CFD pipeline with the `openfoam` backend:
 //! `geometry → mesh → init → morph → settle → forces → slopes → flutter → report`; with the
 //! `canned` or `stub` backends the OpenFOAM stages are absent and `forces` reads the recorded
-//! or synthesised history instead.
+//! or synthesised history instead. With `cfd.run: steady` the chain stops after `init` and
+//! `forces` keeps the steady state at t = 0 alone.
 
 mod flutter;
 mod forces;
@@ -26,7 +27,7 @@ use serde_json::Value;
 use crate::cfd::foam::Case;
 use crate::cfd::foam::version::Installation;
 use crate::engine::{Stage, StageError};
-use crate::spec::AeroBackend;
+use crate::spec::{AeroBackend, CfdRun};
 
 use super::setup::{CfdSetup, Setup};
 
@@ -86,7 +87,11 @@ pub fn build<'a>(env: Env<'a>) -> Vec<Box<dyn Stage + 'a>> {
     if cfd.backend == AeroBackend::Openfoam {
         stages.push(Box::new(geometry::Geometry { env }));
         stages.push(Box::new(mesh::Mesh { env }));
-        for stage in solve::SOLVER_STAGES {
+        let solvers = match cfd.run {
+            CfdRun::Full => &solve::SOLVER_STAGES[..],
+            CfdRun::Steady => &solve::SOLVER_STAGES[..1],
+        };
+        for &stage in solvers {
             stages.push(Box::new(solve::Solve { env, stage }));
         }
     }

@@ -191,10 +191,34 @@ pub fn write(
     flutter: &[FlutterTimeRow],
     states: (&[SummaryRow], &[VgRow]),
 ) -> Result<PathBuf, ReportError> {
+    let mut figures = Vec::new();
+    // A steady-only run (`cfd.run: steady`) has the state at t = 0 alone: no history to plot.
+    if forces.iter().any(|r| r.phase != Phase::Initial) {
+        figures.extend(history_figures(dir, run, morph_end_s, forces, flutter)?);
+    }
+    figures.extend(vg_figures(dir, run, states)?);
+    let page = ReportPage {
+        title: format!("{}: flutter of the morphing wing", run.name),
+        notes: run.notes(),
+        provenance: run.provenance.clone(),
+        tables: vec![phase_table(flutter)],
+        figures,
+    };
+    html::write_page(dir, &page)
+}
+
+/// The lift history (Fig 6) and the flutter speed against time (Fig 7).
+fn history_figures(
+    dir: &Path,
+    run: &RunInfo<'_>,
+    morph_end_s: f64,
+    forces: &[ForceRow],
+    flutter: &[FlutterTimeRow],
+) -> Result<Vec<ReportFigure>, ReportError> {
     let lift = figures::render_to(&lift_figure(run.name, forces), dir, "lift")?;
     let fvt = flutter_time_figure(run.name, &run.slope_source, morph_end_s, flutter);
     let fvt = figures::render_to(&fvt, dir, "flutter_vs_time")?;
-    let mut figures = vec![
+    Ok(vec![
         ReportFigure::from_rendered(
             "Lift on the morphing wing",
             "Total lift against semi-span during the morph and against time after it (raw force history).",
@@ -208,16 +232,7 @@ pub fn write(
             &fvt,
             "flutter_vs_time",
         ),
-    ];
-    figures.extend(vg_figures(dir, run, states)?);
-    let page = ReportPage {
-        title: format!("{}: flutter of the morphing wing", run.name),
-        notes: run.notes(),
-        provenance: run.provenance.clone(),
-        tables: vec![phase_table(flutter)],
-        figures,
-    };
-    html::write_page(dir, &page)
+    ])
 }
 
 #[cfg(test)]

@@ -49,6 +49,24 @@ pub fn domain(p: &CaseParams) -> Result<Domain, CaseError> {
     let box_hi = [hi[0] + 2.5 * c, s1 + c, hi[2] + c];
     // A point in the far field off every (refined) cell face: 1.0137 background cells in.
     let location = [x0 + 1.0137 * h, y1 - 1.0137 * h, z1 - 1.0137 * h];
+    if m.is_refined() {
+        // The same box (snapped to the unrefined cells), f times as many cells along each axis.
+        let cells = cells.map(|n| (n as f64 * m.factor()).round().max(1.0) as u64);
+        let step = |k: usize| (dhi[k] - dlo[k]) / cells[k] as f64;
+        let location = [
+            x0 + 1.0137 * step(0),
+            y1 - 1.0137 * step(1),
+            z1 - 1.0137 * step(2),
+        ];
+        return Ok(Domain {
+            lo: dlo,
+            hi: dhi,
+            cells,
+            box_lo,
+            box_hi,
+            location,
+        });
+    }
     Ok(Domain {
         lo: dlo,
         hi: dhi,

@@ -41,6 +41,30 @@ pub struct MeshParams {
     pub layers: u32,
     /// Cells between two refinement levels (`nCellsBetweenLevels`).
     pub cells_between_levels: u32,
+    /// Systematic refinement level L ≥ 1 (`cfd.mesh.refinement`; 1: the values above as they
+    /// are): every cell dimension divided by [`refinement_factor`]`(L)` = √2^(L − 1).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub refinement: f64,
+}
+
+/// Cell dimensions shrink by this ratio per refinement level: √2, so cells × about 2.8 per
+/// level (Celik et al. 2008 ask for a ratio above 1.3).
+pub const REFINEMENT_RATIO: f64 = std::f64::consts::SQRT_2;
+
+/// Prism layers' expansion ratio on the unrefined mesh (snappyHexMesh `expansionRatio`).
+pub const LAYER_EXPANSION: f64 = 1.2;
+
+/// The factor f = √2^(L − 1) by which refinement level `level` divides every cell dimension.
+pub fn refinement_factor(level: f64) -> f64 {
+    REFINEMENT_RATIO.powf(level - 1.0)
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 /// Everything the case generator needs (the lead maps the YAML spec onto this).
@@ -85,6 +109,44 @@ fn one_proc() -> u32 {
 }
 
 impl MeshParams {
+    /// The factor f by which [`Self::refinement`] divides every cell dimension (1 unrefined).
+    pub fn factor(&self) -> f64 {
+        refinement_factor(self.refinement)
+    }
+
+    /// Whether the mesh is refined beyond its level-1 values.
+    pub fn is_refined(&self) -> bool {
+        self.refinement != 1.0
+    }
+
+    /// `n` cells of the unrefined mesh along a line, refined: round(n·f), at least `n`.
+    fn refined_count(&self, n: u32) -> u32 {
+        if !self.is_refined() {
+            return n;
+        }
+        ((f64::from(n) * self.factor()).round() as u32).max(n)
+    }
+
+    /// Cells between refinement levels, so that each band keeps its thickness: round(n·f).
+    pub fn refined_cells_between_levels(&self) -> u32 {
+        self.refined_count(self.cells_between_levels)
+    }
+
+    /// Prism layers: f times as many (rounded), each f times thinner (snappyHexMesh sizes
+    /// them relative to the refined surface cells), so the layer region keeps its thickness.
+    pub fn refined_layers(&self) -> u32 {
+        self.refined_count(self.layers)
+    }
+
+    /// The layers' expansion ratio 1.2^(1/f): the grading of the unrefined layers spread over
+    /// f times as many cells, as refining a graded block would.
+    pub fn layer_expansion(&self) -> f64 {
+        if !self.is_refined() {
+            return LAYER_EXPANSION;
+        }
+        LAYER_EXPANSION.powf(1.0 / self.factor())
+    }
+
     /// The workstation mesh (`mesh.preset: workstation`): about 40 k cells for the paper's
     /// case (the recording `openfoam_cases/span_extension` has 42 507).
     pub fn c1() -> Self {
@@ -101,6 +163,7 @@ impl MeshParams {
             box_level: 2,
             layers: 2,
             cells_between_levels: 2,
+            refinement: 1.0,
         }
     }
 

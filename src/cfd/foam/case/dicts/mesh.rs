@@ -78,7 +78,7 @@ impl Case {
             min_thickness: Fv,
         }
         let ctx = Ctx {
-            add_layers: f::switch(m.layers > 0),
+            add_layers: f::switch(m.refined_layers() > 0),
             stl: f::file_name(self.stl_name(), "geometry.stl")?,
             surface: f::patch_name("wing", "geometry.surface")?,
             wing: f::patch_name(WING, "cfd.patches.wing")?,
@@ -87,15 +87,15 @@ impl Case {
             box_max: f::vector(d.box_hi, "mesh.refinement_box.max")?,
             max_local_cells: f::count(2_000_000),
             max_global_cells: f::count(20_000_000),
-            cells_between_levels: f::count(m.cells_between_levels as u64),
+            cells_between_levels: f::count(m.refined_cells_between_levels() as u64),
             emesh_quoted: f::quoted_file_name("wing.eMesh", "geometry.emesh")?,
             feature_level: f::count(m.feature_level as u64),
             surface_level: f::count(m.surface_level as u64),
             box_level: f::count(m.box_level as u64),
             location_in_mesh: f::vector(d.location, "mesh.location_in_mesh")?,
             wall_regex: f::patch_regex(&[WING, TIP], "cfd.patches")?,
-            layers: f::count(m.layers as u64),
-            expansion_ratio: f::number(1.2, "mesh.expansion_ratio")?,
+            layers: f::count(m.refined_layers() as u64),
+            expansion_ratio: f::number(m.layer_expansion(), "mesh.expansion_ratio")?,
             final_layer_thickness: f::number(0.4, "mesh.final_layer_thickness")?,
             min_thickness: f::number(0.1, "mesh.min_thickness")?,
         };
