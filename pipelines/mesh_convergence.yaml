@@ -1,7 +1,11 @@
 # Mesh convergence of the paper's case (pipelines/span_extension.yaml): the steady state at
-# t = 0 on three systematically refined meshes, cfd.mesh.refinement 1, 2 and 3 (every cell
-# dimension divided by sqrt(2) per level: background, surface, transition bands and prism
-# layers together; level 1 is the workstation mesh, 42 507 cells). The steady lift is enough
+# t = 0 on three systematically refined meshes, cfd.mesh.refinement 1, 1.75 and 2.5 (every
+# cell dimension divided by sqrt(2) per level: background, surface, transition bands and prism
+# layers together; level 1 is the workstation mesh, 42 507 cells). Steps of 0.75 level give a
+# constant refinement ratio r = sqrt(2)^0.75 = 1.297 (cells x 2.2 per step), the largest whose
+# finest mesh (about 200 k cells) a shared 2-core machine runs in well under an hour; levels
+# 1, 2, 3 (r = 1.41, about 340 k cells at level 3) are the better study where time allows.
+# The steady lift is enough
 # for the slope a = C_L/alpha at t = 0, so the cases stop after the steady initialisation
 # (cfd.run: steady). The study writes results/mesh_convergence.csv: the observed order, the
 # Richardson-extrapolated C_L and slope and the grid convergence index (Celik et al. 2008).
@@ -35,9 +39,9 @@ cfd:
   morph: {final_semi_span: 2.0, duration: 0.8, settle: 2.2}   # sizes the domain as in the paper case
   flow: {speed: 20.0, density: 1.225, viscosity: 1.5e-5}
   mesh: {preset: workstation}
-  solver: {init_iterations: 600, time_step: 0.001, write_interval: 0.1}   # residualControl ends earlier
+  solver: {init_iterations: 200, time_step: 0.001, write_interval: 0.1}   # C_L settles to 1e-4 in ~100
   parallel: {np: 2}
   slopes: {window: 0.02, evaluate_every: 0.05}
 study:
   vary:
-    cfd.mesh.refinement: [1, 2, 3]
+    cfd.mesh.refinement: [1, 1.75, 2.5]

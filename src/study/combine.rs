@@ -9,6 +9,8 @@
 //!   case's own C_L/α (`single_angle`) or ΔC_L/Δα with the case `pair_case` (`alpha_pair`);
 //! - `alpha_pairs.csv` (with `slope_from_alpha_pairs`): per pair and time, both C_L, the pair's
 //!   slope and each case's single-angle slope;
+//! - `mesh_convergence.csv` (a study over `cfd.mesh.refinement`): the grid convergence of C_L
+//!   and the slope ([`super::mesh_convergence`]);
 //! - figures and `report.html`.
 
 use std::path::{Path, PathBuf};
@@ -108,19 +110,38 @@ pub fn write_all(study: &StudyRun, statuses: &[CaseStatus]) -> Result<(), Combin
          the ΔC_L/Δα curves use the slope of a pair of cases that differ only in the angle of attack."
             .to_string(),
     ];
-    let table = Table {
+    let mut tables = vec![Table {
         caption: Some("Cases".into()),
         headers: cases.headers,
         rows: cases.rows,
         source: Some("cases.csv".into()),
-    };
+    }];
+    if super::mesh_convergence::applies(study) {
+        tables.push(mesh_convergence(study, &results, &dir)?);
+    }
     page(
         &dir,
         format!("Study {}", study.name),
         notes,
-        vec![table],
+        tables,
         figures,
     )
+}
+
+/// `mesh_convergence.csv` and its table in the report (a study over the mesh refinement).
+fn mesh_convergence(
+    study: &StudyRun,
+    results: &[Option<CaseResults>],
+    dir: &Path,
+) -> Result<Table, CombineError> {
+    use super::mesh_convergence as mc;
+    let slopes: Vec<Option<&[SlopeRow]>> = results
+        .iter()
+        .map(|r| r.as_ref().map(|r| r.slopes.as_slice()))
+        .collect();
+    let rows = mc::rows(study, &slopes);
+    write_table(&dir.join(mc::FILE), &mc::table(&rows))?;
+    Ok(mc::report_table(&rows))
 }
 
 /// The results of a case that is done; CFD cases only (`flutter_vs_time.csv`).

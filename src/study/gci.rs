@@ -222,6 +222,55 @@ mod tests {
         assert!((100.0 * s.gci_fine - 0.5).abs() < 0.05, "{}", s.gci_fine);
     }
 
+    /// Celik et al. (2008), Table 1, second column (2D, N = 18 000, 4 500, 980), monotonic:
+    /// φ = 10.7880, 10.7250, 10.6050; r21 = 2, r32 = 2.143, p = 0.75, φ_ext21 = 10.8801,
+    /// e_a21 = 0.6 %, GCI_fine21 = 1.1 %. e_ext21 is checked against the paper's own φ_ext21 and
+    /// φ1: (10.8801 − 10.7880)/10.8801 = 0.846 %.
+    #[test]
+    fn celik_table_1_second_column() {
+        let s = three_grids(
+            g(18_000.0, 10.7880),
+            g(4_500.0, 10.7250),
+            g(980.0, 10.6050),
+            2,
+        )
+        .unwrap();
+        assert_eq!(s.convergence, Convergence::Monotonic);
+        assert!((s.r21 - 2.0).abs() < 1e-12 && (s.r32 - 2.143).abs() < 5e-4);
+        assert!((s.order - 0.75).abs() < 0.005, "p = {}", s.order);
+        assert!(
+            (s.extrapolated - 10.8801).abs() < 5e-5,
+            "{}",
+            s.extrapolated
+        );
+        assert!((100.0 * s.approximate_error - 0.6).abs() < 0.05);
+        let paper_e_ext = (10.8801 - 10.7880) / 10.8801;
+        assert!((s.extrapolated_error - paper_e_ext).abs() < 5e-6);
+        assert!((100.0 * s.gci_fine - 1.1).abs() < 0.05, "{}", s.gci_fine);
+    }
+
+    /// The oscillatory column's order: Celik eq. 3 with s = sign(ε32/ε21) = −1 and the absolute
+    /// value, checked by its residual, against the order the paper's φ_ext21 = 6.0269 implies
+    /// (r21^p = (φ2 − φ_ext)/(φ1 − φ_ext), p = 1.506 to the table's rounding), and against an
+    /// order that ignored the sign (s = +1), which would differ.
+    #[test]
+    fn oscillatory_order_uses_the_sign_of_the_ratio() {
+        let (phi1, phi2, phi3) = (6.0042, 5.9624, 6.0909);
+        let s = three_grids(g(18_000.0, phi1), g(4_500.0, phi2), g(980.0, phi3), 2).unwrap();
+        let (r21, r32) = (s.r21, s.r32);
+        let (e21, e32) = (phi2 - phi1, phi3 - phi2);
+        assert!(e32 / e21 < 0.0);
+        let residual = |p: f64, sign: f64| {
+            p - ((e32 / e21).abs().ln() + ((r21.powf(p) - sign) / (r32.powf(p) - sign)).ln()).abs()
+                / r21.ln()
+        };
+        assert!(residual(s.order, -1.0).abs() < 1e-10, "{}", s.order);
+        let implied = ((phi2 - 6.0269) / (phi1 - 6.0269)).log2();
+        assert!((s.order - implied).abs() < 0.01, "{} vs {implied}", s.order);
+        // With s = +1 the same equation has another root, far from this one.
+        assert!(residual(s.order, 1.0).abs() > 0.05);
+    }
+
     /// A second-order sequence with a constant ratio: φ_h = φ* + C h², r = 2 in 3D.
     #[test]
     fn exact_second_order_sequence_is_recovered() {

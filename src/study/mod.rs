@@ -1,6 +1,7 @@
 //! Studies of many cases: what they share and what they tell together.
 //!
 //! - [`gci`]: the discretisation uncertainty of a mesh-refinement study;
+//! - [`mesh_convergence`]: that study of the cases of a study over `cfd.mesh.refinement`;
 //! - [`run`]: a parameter study (the spec's `study` section) run as one normal pipeline per
 //!   case in `<work>/cases/<id>/`;
 //! - [`share`]: stages with identical fingerprints in several cases run once;
@@ -10,6 +11,7 @@
 pub mod combine;
 mod figures;
 pub mod gci;
+pub mod mesh_convergence;
 pub mod run;
 pub mod schedule;
 pub mod share;

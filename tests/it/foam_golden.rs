@@ -76,3 +76,101 @@ fn v1912_dictionaries() {
 fn foundation_11_dictionaries() {
     render_all("11", "foundation11", &[Stage::Mesh, Stage::Morph]);
 }
+
+/// The mesh dictionaries of the paper's case at refinement level `level`, by file name.
+fn mesh_dicts(level: f64) -> std::collections::BTreeMap<String, String> {
+    let mut p = CaseParams::paper();
+    p.mesh.refinement = level;
+    let names = FoamVersion::parse("v1912").unwrap().names();
+    let case = Case::new(p, names, Path::new("run")).unwrap();
+    case.files(Stage::Mesh)
+        .unwrap()
+        .into_iter()
+        .map(|(path, text)| {
+            (
+                path.file_name().unwrap().to_string_lossy().into_owned(),
+                text,
+            )
+        })
+        .collect()
+}
+
+/// The value of the first line of `text` that starts with `key` (its words after the key).
+fn entry<'a>(text: &'a str, key: &str) -> &'a str {
+    text.lines()
+        .map(str::trim)
+        .find_map(|l| l.strip_prefix(key).filter(|r| r.starts_with([' ', '\t'])))
+        .unwrap_or_else(|| panic!("no `{key}` in\n{text}"))
+        .trim()
+        .trim_end_matches(';')
+}
+
+/// blockMesh's cells along x, y, z.
+fn block_cells(text: &str) -> [f64; 3] {
+    let hex = entry(text, "hex");
+    let inner = hex.split(['(', ')']).nth(3).unwrap();
+    let v: Vec<f64> = inner
+        .split_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect();
+    [v[0], v[1], v[2]]
+}
+
+#[test]
+fn refinement_one_is_the_unrefined_mesh_and_level_three_halves_every_cell() {
+    // Level 1 renders what a mesh without the field renders (the golden files above).
+    let base = mesh_dicts(1.0);
+    let fine = mesh_dicts(3.0); // f = sqrt(2)^2 = 2
+    let (b, f) = (&base["blockMeshDict"], &fine["blockMeshDict"]);
+    // The same box (vertices), twice the cells along each axis: background cells / 2.
+    let vertices = |t: &str| t[t.find("vertices").unwrap()..t.find("blocks").unwrap()].to_string();
+    assert_eq!(vertices(b), vertices(f));
+    let (nb, nf) = (block_cells(b), block_cells(f));
+    assert_eq!(nb, [32.0, 14.0, 22.0]); // the recorded 42 507-cell mesh's background
+    for k in 0..3 {
+        assert_eq!(nf[k], 2.0 * nb[k], "axis {k}");
+    }
+    let (sb, sf) = (&base["snappyHexMeshDict"], &fine["snappyHexMeshDict"]);
+    // Surface, feature and box levels stay: surface cells are background / 2^level, so they
+    // halve with the background.
+    for key in ["level", "levels"] {
+        assert_eq!(entry(sb, key), entry(sf, key), "{key}");
+    }
+    // Transition bands and layers: twice the cells, each half as thick (relative sizes), the
+    // layers' grading 1.2 spread over twice as many: 1.2^(1/2).
+    assert_eq!(entry(sb, "nCellsBetweenLevels"), "2");
+    assert_eq!(entry(sf, "nCellsBetweenLevels"), "4");
+    assert_eq!(entry(sb, "nSurfaceLayers"), "2");
+    assert_eq!(entry(sf, "nSurfaceLayers"), "4");
+    let er: f64 = entry(sf, "expansionRatio").parse().unwrap();
+    assert!((er - 1.2f64.sqrt()).abs() < 1e-12, "{er}");
+    assert_eq!(entry(sb, "expansionRatio"), "1.2");
+    for key in ["finalLayerThickness", "minThickness", "relativeSizes"] {
+        assert_eq!(entry(sb, key), entry(sf, key), "{key}");
+    }
+}
+
+#[test]
+fn a_fractional_refinement_level_rounds_the_cell_counts() {
+    // Level 2.5: f = sqrt(2)^1.5 = 1.6818; 32 x 14 x 22 background cells become
+    // round(n f) = 54 x 24 x 37, transition bands round(2 f) = 3, layers 3.
+    let f = 2f64.sqrt().powf(1.5);
+    let fine = mesh_dicts(2.5);
+    let n = block_cells(&fine["blockMeshDict"]);
+    assert_eq!(n, [32.0, 14.0, 22.0].map(|x: f64| (x * f).round()));
+    assert_eq!(n, [54.0, 24.0, 37.0]);
+    let s = &fine["snappyHexMeshDict"];
+    assert_eq!(entry(s, "nCellsBetweenLevels"), "3");
+    assert_eq!(entry(s, "nSurfaceLayers"), "3");
+    let er: f64 = entry(s, "expansionRatio").parse().unwrap();
+    assert!((er - 1.2f64.powf(1.0 / f)).abs() < 1e-12, "{er}");
+    // locationInMesh stays 1.0137 refined cells inside the far corner, off every face.
+    let loc: Vec<f64> = entry(s, "locationInMesh")
+        .trim_matches(['(', ')'])
+        .split_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect();
+    let step = [9.6 / n[0], 4.2 / n[1], 6.6 / n[2]];
+    assert!((loc[0] - (-3.0 + 1.0137 * step[0])).abs() < 1e-4, "{loc:?}");
+    assert!((loc[1] - (4.2 - 1.0137 * step[1])).abs() < 1e-4, "{loc:?}");
+}

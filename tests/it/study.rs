@@ -444,3 +444,87 @@ fn smoke_study_meshes_and_initialises_once_with_openfoam() {
     let status = col(&h, "status");
     assert!(rows.iter().all(|r| r[status] == "done"), "{rows:?}");
 }
+
+/// A mesh study on the stub backend (`pipelines/mesh_convergence_stub.yaml`, refinement 1, 2,
+/// 3): `mesh_convergence.csv` has a row per state and quantity; its numbers are Celik's
+/// procedure recomputed here from the file's own cells and values, and they recover the stub's
+/// modelled error: lift × (1 − 0.05 (1 − f⁻²)), exactly second order in h = h₁/f, so p = 2 and
+/// the extrapolated value is 0.95 of the unrefined one (the lifting line's).
+#[test]
+fn stub_mesh_study_writes_the_grid_convergence_of_cl_and_the_slope() {
+    let d = scratch("mesh_study_stub");
+    let work = d.path().join("w");
+    run_ok(&shipped("mesh_convergence_stub"), &work, &["--jobs", "2"]);
+    let (h, rows) = csv(&work.join("results/mesh_convergence.csv"));
+    let states: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| (r[col(&h, "state")].clone(), r[col(&h, "quantity")].clone()))
+        .collect();
+    let want = [
+        ("initial", "cl"),
+        ("initial", "slope_per_rad"),
+        ("morph_end", "cl"),
+        ("morph_end", "slope_per_rad"),
+    ];
+    assert_eq!(
+        states,
+        want.map(|(a, b)| (a.to_string(), b.to_string())).to_vec()
+    );
+    let num = |r: &[String], name: &str| -> f64 {
+        r[col(&h, name)]
+            .parse()
+            .unwrap_or_else(|e| panic!("{name} = {:?}: {e}", r[col(&h, name)]))
+    };
+    // The lifting-line slope of the unrefined wing at t = 0: AR = 2 S0 / c = 5.
+    let lifting_line = 2.0 * std::f64::consts::PI / (1.0 + 2.0 / 5.0);
+    assert!(crate::util::rel(num(&rows[1], "value_3"), lifting_line) < 1e-9);
+    let f = [2.0, 2f64.sqrt(), 1.0]; // levels 3, 2, 1: fine to coarse
+    for r in &rows {
+        assert_eq!(
+            [
+                &r[col(&h, "case_1")],
+                &r[col(&h, "case_2")],
+                &r[col(&h, "case_3")]
+            ],
+            ["refinement-3", "refinement-2", "refinement-1"]
+        );
+        assert_eq!(&r[col(&h, "convergence")], "monotonic");
+        let n = [1, 2, 3].map(|i| num(r, &format!("cells_{i}")));
+        let phi = [1, 2, 3].map(|i| num(r, &format!("value_{i}")));
+        for i in 0..3 {
+            // The stub's cells: the unrefined estimate × f³; its value: the modelled error.
+            assert!(crate::util::rel(n[i], n[2] * f[i].powi(3)) < 1e-12);
+            let factor = 1.0 - 0.05 * (1.0 - f[i].powi(-2));
+            assert!(crate::util::rel(phi[i], phi[2] * factor) < 1e-9, "{r:?}");
+        }
+        // Celik's steps 1-5 from the file's cells and values.
+        let hs = n.map(|x| x.powf(-1.0 / 3.0));
+        let (r21, r32) = (hs[1] / hs[0], hs[2] / hs[1]);
+        assert!((r21 - 2f64.sqrt()).abs() < 1e-12 && (r32 - 2f64.sqrt()).abs() < 1e-12);
+        assert!(crate::util::rel(num(r, "r21"), r21) < 1e-12);
+        // A constant ratio makes q(p) = 0: p = ln(ε32/ε21)/ln r.
+        let p = ((phi[2] - phi[1]) / (phi[1] - phi[0])).ln() / r21.ln();
+        let rp = r21.powf(p);
+        let ext = (rp * phi[0] - phi[1]) / (rp - 1.0);
+        let ea = ((phi[0] - phi[1]) / phi[0]).abs();
+        let gci = 1.25 * ea / (rp - 1.0);
+        assert!((num(r, "order") - p).abs() < 1e-9, "{r:?}");
+        assert!(crate::util::rel(num(r, "extrapolated"), ext) < 1e-12);
+        assert!(crate::util::rel(num(r, "approximate_error_21"), ea) < 1e-9);
+        assert!(
+            crate::util::rel(
+                num(r, "extrapolated_error_21"),
+                ((ext - phi[0]) / ext).abs()
+            ) < 1e-6
+        );
+        assert!(crate::util::rel(num(r, "gci_fine_21"), gci) < 1e-9);
+        // The stub's law: second order, converging to 0.95 of the unrefined value.
+        assert!((p - 2.0).abs() < 1e-9, "p = {p}");
+        assert!(crate::util::rel(ext, 0.95 * phi[2]) < 1e-9);
+        let dev3 = num(r, "deviation_3_pct");
+        assert!((dev3 - 100.0 * (1.0 / 0.95 - 1.0)).abs() < 1e-6, "{dev3}");
+    }
+    let html = std::fs::read_to_string(work.join("results/report.html")).unwrap();
+    assert!(html.contains("Mesh convergence (Celik"), "no mesh table");
+    assert!(html.contains("mesh_convergence.csv"));
+}

@@ -23,4 +23,7 @@ pub mod render;
 pub mod times;
 pub mod version;
 
-pub use case::{Case, CaseError, CaseParams, FileStep, FoamCommand, Layout, MeshParams, Stage};
+pub use case::{
+    Case, CaseError, CaseParams, FileStep, FoamCommand, Layout, MeshParams, REFINEMENT_RATIO,
+    Stage, refinement_factor,
+};

@@ -370,6 +370,7 @@ impl CfdInputs {
             dt: self.solver.time_step,
             t_end: self.morph.duration + self.morph.settle,
             function_object: "forces".into(),
+            mesh_refinement: crate::cfd::foam::refinement_factor(self.mesh.refinement),
         }
     }
 

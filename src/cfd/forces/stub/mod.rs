@@ -32,7 +32,9 @@ use super::tree::Memory;
 use super::{ForceError, ForceQuery};
 use crate::physics::morph::MorphSchedule;
 
-pub use model::{lift_coefficient_history, quasi_steady_cl};
+pub use model::{
+    STUB_MESH_ERROR, discretisation_factor, lift_coefficient_history, quasi_steady_cl,
+};
 
 /// Inputs of the stub backend.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -55,6 +57,15 @@ pub struct StubConfig {
     pub t_end: f64,
     /// Function-object name (`postProcessing/<name>`).
     pub function_object: String,
+    /// The mesh refinement factor f of `cfd.mesh.refinement` (1 unrefined): the stub has no
+    /// mesh, but models a second-order discretisation error so that a mesh study on it has
+    /// something to converge (see [`model::discretisation_factor`]). Absent at 1.
+    #[serde(skip_serializing_if = "is_one")]
+    pub mesh_refinement: f64,
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 impl StubConfig {
@@ -71,6 +82,7 @@ impl StubConfig {
             dt: 1e-3,
             t_end: 2.8,
             function_object: "forces".into(),
+            mesh_refinement: 1.0,
         }
     }
 }

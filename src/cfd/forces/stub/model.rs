@@ -8,7 +8,20 @@ use crate::physics::morph::MorphSchedule;
 /// Quasi-steady C_qs(t) = a(AR(t))·α.
 pub fn quasi_steady_cl(schedule: &MorphSchedule, cfg: &StubConfig, t: f64) -> f64 {
     let ar = aspect_ratio(schedule.span(t), cfg.mean_chord);
-    lifting_line_slope(cfg.section_slope, ar) * cfg.alpha_deg.to_radians()
+    lifting_line_slope(cfg.section_slope, ar)
+        * cfg.alpha_deg.to_radians()
+        * discretisation_factor(cfg.mesh_refinement)
+}
+
+/// The stub's modelled discretisation error: the relative lift error of the unrefined mesh
+/// against the mesh-converged limit is k/(1 − k) with k = [`STUB_MESH_ERROR`].
+pub const STUB_MESH_ERROR: f64 = 0.05;
+
+/// The lift of a mesh refined by f (cell sizes h = h₁/f) relative to the unrefined mesh's:
+/// 1 − k(1 − f⁻²), exactly second order in h, 1 at f = 1 (the stub's lift as it always was),
+/// 1 − k in the limit of an infinitely fine mesh.
+pub fn discretisation_factor(f: f64) -> f64 {
+    1.0 - STUB_MESH_ERROR * (1.0 - f.powi(-2))
 }
 
 /// C_L on the increasing `times` (from the steady state at `times[0]`): Duhamel integral of
