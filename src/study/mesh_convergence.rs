@@ -9,7 +9,9 @@
 //! h = (V/N)^(1/3) with V the background box's volume (the same at every level, so the ratios
 //! are those of N^(-1/3)); N is the cell count checkMesh reported (`summary.json`), or, for a
 //! backend without a mesh (the stub), the estimated cells of the unrefined mesh times f³.
+//! y+ on the wing (average and maximum per grid) comes from the init stage's outputs.
 
+use crate::cfd::foam::yplus::PatchYPlus;
 use crate::physics::morph::Phase;
 use crate::report::html::Table;
 use crate::results::SlopeRow;
@@ -53,6 +55,8 @@ struct Grid {
     refinement: f64,
     cells: f64,
     h_m: f64,
+    /// y+ on the wing at the end of the steady initialisation (OpenFOAM runs).
+    y_plus: Option<PatchYPlus>,
 }
 
 /// One quantity at one state on the three grids of a group, and its study.
@@ -78,6 +82,8 @@ pub struct ConvergenceRow {
     pub values: [f64; 3],
     /// The three-grid study, or why there is none.
     pub study: Result<GridStudy, GciError>,
+    /// y+ on the wing of each grid (steady state), fine to coarse, when the run reported it.
+    pub y_plus: [Option<PatchYPlus>; 3],
 }
 
 /// The rows of every group with at least three finished levels.
@@ -146,6 +152,7 @@ fn row(
         h_m: grids.each_ref().map(|g| g.h_m),
         values,
         study: gci::three_grids(g(0), g(1), g(2), 3),
+        y_plus: grids.each_ref().map(|g| g.y_plus.clone()),
     }
 }
 
@@ -212,7 +219,19 @@ fn grid(case: &CaseRun, index: usize) -> Option<Grid> {
         refinement,
         cells,
         h_m: (volume / cells).cbrt(),
+        y_plus: wing_y_plus(case),
     })
+}
+
+/// y+ on the wing from the case's init stage (its outputs in the manifest).
+fn wing_y_plus(case: &CaseRun) -> Option<PatchYPlus> {
+    let manifest = crate::engine::Manifest::load(case.pipeline.work()).ok()?;
+    let init = manifest.stages.get("init")?;
+    let out: crate::pipeline::stages::SolveOutput =
+        serde_json::from_value(init.outputs.clone()).ok()?;
+    out.y_plus?
+        .into_iter()
+        .find(|p| p.patch == crate::cfd::foam::case::WING)
 }
 
 /// The cells checkMesh reported for the case's mesh (its `summary.json` provenance).
@@ -258,6 +277,12 @@ const HEADERS: &[&str] = &[
     "deviation_1_pct",
     "deviation_2_pct",
     "deviation_3_pct",
+    "y_plus_average_1",
+    "y_plus_average_2",
+    "y_plus_average_3",
+    "y_plus_max_1",
+    "y_plus_max_2",
+    "y_plus_max_3",
     "note",
 ];
 
@@ -323,6 +348,12 @@ pub(super) fn table(rows: &[ConvergenceRow]) -> Csv {
                 cell(g.map(|s| s.gci_fine)),
             ]);
             row.extend(deviations(r).map(cell));
+            row.extend(
+                r.y_plus
+                    .each_ref()
+                    .map(|y| cell(y.as_ref().map(|y| y.average))),
+            );
+            row.extend(r.y_plus.each_ref().map(|y| cell(y.as_ref().map(|y| y.max))));
             row.push(note(r));
             row
         })
@@ -352,6 +383,19 @@ fn pct(v: Option<f64>) -> String {
     v.map_or_else(String::new, |x| format!("{x:.2} %"))
 }
 
+/// `a / b / c` of the wing's average y+ (empty when no grid reported it).
+fn y_plus_cell(y: &[Option<PatchYPlus>; 3]) -> String {
+    if y.iter().all(Option::is_none) {
+        return String::new();
+    }
+    y.each_ref()
+        .map(|y| {
+            y.as_ref()
+                .map_or_else(|| "–".to_string(), |y| format!("{:.0}", y.average))
+        })
+        .join(" / ")
+}
+
 /// The report's table: one line per group, state and quantity.
 pub fn report_table(rows: &[ConvergenceRow]) -> Table {
     let headers = [
@@ -368,6 +412,7 @@ pub fn report_table(rows: &[ConvergenceRow]) -> Table {
         "e_ext21",
         "GCI_fine21",
         "φ3 vs φ_ext",
+        "wing y+ (average)",
     ];
     let body = rows
         .iter()
@@ -391,6 +436,7 @@ pub fn report_table(rows: &[ConvergenceRow]) -> Table {
                 pct(g.map(|s| 100.0 * s.extrapolated_error)),
                 pct(g.map(|s| 100.0 * s.gci_fine)),
                 pct(deviations(r)[2]),
+                y_plus_cell(&r.y_plus),
             ]
         })
         .collect();

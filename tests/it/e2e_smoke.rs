@@ -1370,3 +1370,72 @@ fn settle_ends_when_the_lift_has_settled() {
         "resumed lift at {end}: {a} vs {b} ({rel:.1e})"
     );
 }
+
+/// `cfd.run: steady` on the smoke case: mesh and init only (no unsteady case, no morph or
+/// settle stage), the t = 0 state alone in `forces.csv`, and y+ on the wing from v1912's
+/// `yPlus` function object in the init stage's outputs, of the size a turbulent flat plate
+/// gives at the first layer's centre: y+ = u_τ y/ν with u_τ = U √(C_f/2),
+/// C_f = 0.0592 Re_c^(−1/5) at Re_c = 8·10⁵, y = half the one layer of 0.4 × the surface cell
+/// (0.45 m / 2³): about 640; the face average over the whole wing within a factor 3 of it.
+#[test]
+fn a_steady_only_run_stops_after_init_and_reports_y_plus() {
+    if !have_openfoam() {
+        eprintln!("skipped: OpenFOAM not found");
+        return;
+    }
+    let d = scratch("steady_only");
+    let text = std::fs::read_to_string(smoke_spec()).unwrap();
+    assert!(text.contains("\n  backend: openfoam"));
+    let text = text.replacen(
+        "\n  backend: openfoam",
+        "\n  backend: openfoam\n  run: steady",
+        1,
+    );
+    let spec = d.path().join("steady.yaml");
+    std::fs::write(&spec, text).unwrap();
+    let work = d.path().join("w");
+    let o = run(&spec, &work, &[]);
+    assert!(o.status.success(), "{}", describe(&o));
+    let m = manifest(&work);
+    let stages: Vec<&str> = m["stages"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    for s in [
+        "geometry", "mesh", "init", "forces", "slopes", "flutter", "report",
+    ] {
+        assert!(stages.contains(&s), "{stages:?}");
+    }
+    assert!(
+        !stages.contains(&"morph") && !stages.contains(&"settle"),
+        "{stages:?}"
+    );
+    assert!(!work.join("case/unsteady").exists());
+    let forces = std::fs::read_to_string(work.join("results/forces.csv")).unwrap();
+    assert_eq!(forces.lines().count(), 2, "{forces}");
+    assert!(
+        forces.lines().nth(1).unwrap().ends_with(",initial"),
+        "{forces}"
+    );
+    let y = &m["stages"]["init"]["outputs"]["y_plus"];
+    let wing = y
+        .as_array()
+        .and_then(|a| a.iter().find(|p| p["patch"] == "wing"))
+        .unwrap_or_else(|| panic!("no wing y+ in {y}"));
+    let (min, max, avg) = (
+        wing["min"].as_f64().unwrap(),
+        wing["max"].as_f64().unwrap(),
+        wing["average"].as_f64().unwrap(),
+    );
+    assert!(0.0 < min && min <= avg && avg <= max, "{wing}");
+    let (u, c, nu) = (20.0f64, 0.6f64, 1.5e-5f64);
+    let cf = 0.0592 * (u * c / nu).powf(-0.2);
+    let y_first = 0.5 * 0.4 * 0.45 / 8.0;
+    let flat_plate = u * (cf / 2.0).sqrt() * y_first / nu;
+    assert!(
+        (flat_plate / 3.0..flat_plate * 3.0).contains(&avg),
+        "average y+ {avg} against the flat plate's {flat_plate}"
+    );
+}

@@ -6,6 +6,7 @@
 //! - [`polymesh`]: polyMesh reader (ASCII and binary) and patch point lists (meshPoints order);
 //! - [`render`]: the minijinja templates of `templates/` (strict undefined, compiled in);
 //! - [`times`]: time directories (`0`, `0.8`, …) of cases and function-object output;
+//! - [`yplus`]: y+ on the walls from the steady case's `yPlus` function object;
 //! - [`case`]: case layout (`<work>/case/steady` for mesh + init, `<work>/case/unsteady` for
 //!   morph + settle), per-stage files, commands and file steps, resume.
 //!
@@ -22,6 +23,7 @@ pub mod polymesh;
 pub mod render;
 pub mod times;
 pub mod version;
+pub mod yplus;
 
 pub use case::{
     Case, CaseError, CaseParams, FileStep, FoamCommand, Layout, MeshParams, REFINEMENT_RATIO,

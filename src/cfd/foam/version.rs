@@ -71,6 +71,11 @@ pub struct Names {
     pub mover_subdict: bool,
     /// Who ends a settle on its criterion ([`SettleStopper::of`]).
     pub settle_stopper: SettleStopper,
+    /// The steady controlDict carries the `yPlus` function object (`libfieldFunctionObjects`,
+    /// writing `postProcessing/yPlus/0/yPlus.dat` as `Time patch min max average` rows at
+    /// write time): ESI (verified on v1912). Off for the Foundation's releases, whose yPlus
+    /// output this program has not been checked against.
+    pub y_plus: bool,
 }
 
 /// Who ends a settle when its criterion holds.
@@ -176,6 +181,7 @@ impl FoamVersion {
             steady_algorithm: if foam_run { "PIMPLE" } else { "SIMPLE" },
             mover_subdict: physical,
             settle_stopper: SettleStopper::of(self),
+            y_plus: esi,
         }
     }
 

@@ -85,6 +85,10 @@ pub struct SolveOutput {
     /// How the settle ended (the settle stage only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<SettleOutcome>,
+    /// y+ per wall patch at the end of the steady initialisation (the init stage, with a
+    /// version whose controlDict has the `yPlus` function object).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_plus: Option<Vec<crate::cfd::foam::yplus::PatchYPlus>>,
 }
 
 impl Solve<'_> {
@@ -241,12 +245,44 @@ impl Stage for Solve<'_> {
         if let Some(s) = &settle {
             eprintln!("{}: {}", ctx.name, s.describe());
         }
+        let y_plus = match self.stage {
+            FoamStage::Init if case.names.y_plus => y_plus_of(ctx.name, dir),
+            _ => None,
+        };
         let out = SolveOutput {
             end_time: reached,
             resumed: resuming,
             settle,
+            y_plus,
         };
         Ok(Outputs::of(&out)?.with_files(files))
+    }
+}
+
+/// y+ of the steady case, said on stderr (a missing or unreadable table is a warning: y+ is
+/// a report, not an input of anything downstream).
+fn y_plus_of(
+    stage: &str,
+    dir: &std::path::Path,
+) -> Option<Vec<crate::cfd::foam::yplus::PatchYPlus>> {
+    match crate::cfd::foam::yplus::read(dir) {
+        Ok(Some(rows)) => {
+            for r in &rows {
+                eprintln!(
+                    "{stage}: y+ on {}: min {:.1}, max {:.1}, average {:.1}",
+                    r.patch, r.min, r.max, r.average
+                );
+            }
+            Some(rows)
+        }
+        Ok(None) => {
+            eprintln!("{stage}: warning: no y+ table (postProcessing/yPlus/0/yPlus.dat)");
+            None
+        }
+        Err(e) => {
+            eprintln!("{stage}: warning: y+ not read: {e}");
+            None
+        }
     }
 }
 

@@ -76,7 +76,7 @@ pub struct Case {
 }
 
 /// Patch of the wing skin and root cap (the `wing` solid of the STL).
-const WING: &str = "wing";
+pub const WING: &str = "wing";
 /// Patch of the flat tip cap (the `tip` solid of the STL).
 const TIP: &str = "tip";
 /// The far-field patches of the background box.

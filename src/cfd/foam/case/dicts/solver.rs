@@ -76,6 +76,7 @@ impl Case {
             lref: Fv,
             aref: Fv,
             settle_stop: Option<StopCtx>,
+            y_plus: bool,
         }
         let call = if steady {
             &self.names.steady_solver
@@ -110,6 +111,7 @@ impl Case {
             lref: f::positive(c, "geometry.chord")?,
             aref: f::positive(p.geometry.planform_area(), "geometry.area")?,
             settle_stop: stop.map(StopCtx::of).transpose()?,
+            y_plus: steady && self.names.y_plus,
         };
         Ok(render("controlDict", &ctx)?)
     }
