@@ -1,13 +1,12 @@
 # Mesh convergence of the paper's case (pipelines/span_extension.yaml): the steady state at
 # t = 0 on three systematically refined meshes, cfd.mesh.refinement 1, 1.75 and 2.5 (every
 # cell dimension divided by sqrt(2) per level: background, surface, transition bands and prism
-# layers together; level 1 is the workstation mesh, 42 507 cells). Steps of 0.75 level give a
-# constant refinement ratio r = sqrt(2)^0.75 = 1.297 (cells x 2.2 per step), the largest whose
-# finest mesh (about 200 k cells) a shared 2-core machine runs in well under an hour; levels
-# 1, 2, 3 (r = 1.41, about 340 k cells at level 3) are the better study where time allows.
-# The steady lift is enough
-# for the slope a = C_L/alpha at t = 0, so the cases stop after the steady initialisation
-# (cfd.run: steady). The study writes results/mesh_convergence.csv: the observed order, the
+# layers together; level 1 is the workstation mesh). Steps of 0.75 level give a constant
+# refinement ratio r = sqrt(2)^0.75 = 1.297: 42 507, 92 096 and 188 456 cells, a few CPU
+# minutes in all (measured 2026-12-18; results in the README, "Mesh convergence"). They are not
+# yet in the asymptotic range (oscillatory, GCI 17 %): levels 2, 3, 4 (r = 1.41, up to about
+# 1 M cells) are the next study. The steady lift is enough for the slope a = C_L/alpha at
+# t = 0, so the cases stop after the steady initialisation (cfd.run: steady). The study writes results/mesh_convergence.csv: the observed order, the
 # Richardson-extrapolated C_L and slope and the grid convergence index (Celik et al. 2008).
 #
 #   pipeline run pipelines/mesh_convergence.yaml
