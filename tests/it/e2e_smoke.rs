@@ -1246,6 +1246,16 @@ fn settle_lift(work: &Path) -> (Vec<f64>, Vec<f64>) {
         .unzip()
 }
 
+/// The first time `SETTLE_UNTIL`'s criterion holds on the settle of the run in `work`
+/// (`cfd::settle::settled_at` on its `forces.csv`).
+fn settled_in(work: &Path) -> Option<f64> {
+    let (t, lift) = settle_lift(work);
+    let forces = read_csv(&work.join("results/forces.csv"));
+    let morph_end = forces.iter().rfind(|r| r["phase"] == "morph").unwrap();
+    let tolerance = 1e-3 * num(morph_end, "lift_n").abs();
+    pipeline::cfd::settle::settled_at(&t, &lift, 5, tolerance)
+}
+
 /// With `settle: {max, until}` OpenFOAM's runTimeControl ends the settle when the lift has
 /// settled: only the settle and what follows rerun on the reference's mesh and morph; the end
 /// reached is the first time the program's own test of the criterion holds on the
@@ -1292,10 +1302,7 @@ fn settle_ends_when_the_lift_has_settled() {
         "{s}"
     );
     let (t_ref, lift_ref) = settle_lift(&r.work);
-    let forces_ref = read_csv(&r.work.join("results/forces.csv"));
-    let morph_end = forces_ref.iter().rfind(|r| r["phase"] == "morph").unwrap();
-    let tolerance = 1e-3 * num(morph_end, "lift_n").abs();
-    let expected = pipeline::cfd::settle::settled_at(&t_ref, &lift_ref, 5, tolerance);
+    let expected = settled_in(&r.work);
     assert_eq!(expected, Some(end), "runTimeControl ended at {end}");
 
     // Same solver, same steps: the lift up to the end reached is the uninterrupted run's.
@@ -1409,10 +1416,7 @@ fn the_supervisor_ends_the_settle_where_openfoam_cannot() {
     assert_eq!(s["max_end_time_s"].as_f64(), Some(max_end));
 
     let (t_ref, lift_ref) = settle_lift(&r.work);
-    let forces_ref = read_csv(&r.work.join("results/forces.csv"));
-    let morph_end = forces_ref.iter().rfind(|r| r["phase"] == "morph").unwrap();
-    let tolerance = 1e-3 * num(morph_end, "lift_n").abs();
-    let expected = pipeline::cfd::settle::settled_at(&t_ref, &lift_ref, 5, tolerance).unwrap();
+    let expected = settled_in(&r.work).unwrap();
     assert!(
         end >= expected - 1e-12 && end < max_end - 0.05,
         "settled at {expected} s by the reference, the supervisor stopped at {end} s"

@@ -44,7 +44,10 @@ pub fn domain(p: &CaseParams) -> Result<Domain, CaseError> {
     let y1 = snap(s1 + gap);
     let dlo = [x0, 0.0, z0];
     let dhi = [x1, y1, z1];
-    let cells = [0, 1, 2].map(|k| ((dhi[k] - dlo[k]) / h).round().max(1.0) as u64);
+    // Background cells of size h; refined (f > 1): the same box, f times as many cells along
+    // each axis.
+    let f = if m.is_refined() { m.factor() } else { 1.0 };
+    let cells = [0, 1, 2].map(|k| ((dhi[k] - dlo[k]) / h * f).round().max(1.0) as u64);
     // The refinement box: one chord ahead of the leading edge, 7/3 chords behind the
     // trailing edge (the near wake), 2/3 chord beyond the extended tip (the tip vortex), one
     // chord above and below the chord line. Measured on the paper case against the larger
@@ -53,25 +56,12 @@ pub fn domain(p: &CaseParams) -> Result<Domain, CaseError> {
     let box_lo = [lo[0] - c, 0.0, -c];
     let box_hi = [hi[0] + 7.0 / 3.0 * c, s1 + 2.0 / 3.0 * c, c];
     // A point in the far field off every (refined) cell face: 1.0137 background cells in.
-    let location = [x0 + 1.0137 * h, y1 - 1.0137 * h, z1 - 1.0137 * h];
-    if m.is_refined() {
-        // The same box (snapped to the unrefined cells), f times as many cells along each axis.
-        let cells = cells.map(|n| (n as f64 * m.factor()).round().max(1.0) as u64);
-        let step = |k: usize| (dhi[k] - dlo[k]) / cells[k] as f64;
-        let location = [
-            x0 + 1.0137 * step(0),
-            y1 - 1.0137 * step(1),
-            z1 - 1.0137 * step(2),
-        ];
-        return Ok(Domain {
-            lo: dlo,
-            hi: dhi,
-            cells,
-            box_lo,
-            box_hi,
-            location,
-        });
-    }
+    let step = |k: usize| (dhi[k] - dlo[k]) / cells[k] as f64;
+    let location = [
+        x0 + 1.0137 * step(0),
+        y1 - 1.0137 * step(1),
+        z1 - 1.0137 * step(2),
+    ];
     Ok(Domain {
         lo: dlo,
         hi: dhi,
