@@ -53,6 +53,10 @@ enum Command {
         /// A study's cases run at once [default: the cores divided by the cases' MPI ranks].
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
         jobs: Option<u32>,
+        /// Run only this stage (repeatable), with the normal resume; the stages it needs must
+        /// be done. For a study, with --case: a shared stage runs in its store.
+        #[arg(long, value_name = "STAGE")]
+        only: Vec<String>,
     },
     /// Check a pipeline spec without running anything.
     Validate {
@@ -263,8 +267,17 @@ fn dispatch(cli: Cli) -> Result<()> {
             quiet,
             json,
             large,
+            only,
             ..
-        } => run(&file, &work, &aero, force, quiet, json, large.allow_large),
+        } => run(
+            &file,
+            &work,
+            &aero,
+            (force, only),
+            quiet,
+            json,
+            large.allow_large,
+        ),
         Command::Status {
             file, work, aero, ..
         } => {
@@ -295,7 +308,7 @@ fn run(
     file: &Path,
     work: &WorkDirArg,
     aero: &AeroArg,
-    force: Vec<String>,
+    (force, only): (Vec<String>, Vec<String>),
     quiet: bool,
     json: bool,
     allow_large: bool,
@@ -307,10 +320,12 @@ fn run(
     let t0 = std::time::Instant::now();
     let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
         .with_context(|| file.display().to_string())?;
+    let partial = !only.is_empty();
     let opts = Options {
         force,
         progress: !quiet,
         catch_signals: true,
+        only,
         ..Options::default()
     };
     let mut out: Box<dyn std::io::Write> = if quiet {
@@ -338,7 +353,9 @@ fn run(
     if quiet {
         return Ok(());
     }
-    if cfd {
+    if partial {
+        // `--only`: the results need not exist yet.
+    } else if cfd {
         print_cfd_summary(&results.join("flutter_vs_time.csv"))?;
     } else if report.ran.iter().any(|s| s == "flutter") {
         print_summary(&results.join("flutter_summary.csv"))?;

@@ -55,6 +55,7 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
             json,
             large,
             jobs,
+            only,
             ..
         } => {
             if *json {
@@ -66,8 +67,9 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
                 case: case.map(str::to_string),
                 jobs: jobs.map_or(0, |j| j as usize),
                 catch_signals: true,
+                only: only.clone(),
             };
-            run(&s, &opts, *quiet)?;
+            run(&s, &opts, *quiet || !only.is_empty())?;
         }
         Command::Status { work, aero, .. } => {
             let s = prepare(&study, file, work, aero, None)?;

@@ -81,6 +81,8 @@ pub enum GraphError {
     Cycle(String),
     #[error("--force {name}: no such stage (stages: {known})")]
     UnknownForce { name: String, known: String },
+    #[error("--only {name}: no such stage (stages: {known})")]
+    UnknownOnly { name: String, known: String },
 }
 
 /// Errors of the engine.
@@ -108,6 +110,13 @@ pub enum EngineError {
         stage: String,
         source: Box<StageError>,
         manifest: ManifestError,
+    },
+    /// `--only` named a stage whose upstream stage is not done.
+    #[error("--only {stage}: its upstream stage {upstream} is not done ({decision}); run it first")]
+    UpstreamNotDone {
+        stage: String,
+        upstream: String,
+        decision: String,
     },
     #[error("stage {stage} cancelled; run again to continue")]
     Cancelled {

@@ -5,7 +5,7 @@
 
 use super::Versions;
 use super::context::{Shared, StageContext};
-use super::error::{EngineError, StageError};
+use super::error::{EngineError, GraphError, StageError};
 use super::lock::{self, Holder, WorkLock};
 use super::manifest::{self, Manifest, ManifestError, StageRecord, Status};
 use super::outputs::Outputs;
@@ -70,6 +70,8 @@ pub struct Engine<'a> {
     pub budget: CoreBudget,
     /// Install Ctrl-C / SIGTERM handlers that cancel the run (the CLI wants this; tests not).
     pub catch_signals: bool,
+    /// Run only these stages (`--only`): every other stage of the graph must be done.
+    pub only: Vec<String>,
     cancel: CancelToken,
 }
 
@@ -91,6 +93,7 @@ impl<'a> Engine<'a> {
             },
             budget: CoreBudget::machine(),
             catch_signals: true,
+            only: Vec::new(),
             cancel: CancelToken::new(),
         })
     }
@@ -141,6 +144,7 @@ impl<'a> Engine<'a> {
         let _lock = WorkLock::acquire(&self.work)?;
         let manifest = Manifest::load(&self.work)?;
         let plan = self.plan_with(&manifest, force)?;
+        self.check_only(&plan)?;
         let mut run = Run {
             work: &self.work,
             upstream: done_outputs(&manifest),
@@ -179,6 +183,39 @@ impl<'a> Engine<'a> {
             }
         }
         Ok(run.report)
+    }
+
+    /// With `only`: every stage outside it must be done (its upstream work is in place).
+    fn check_only(&self, plan: &Plan) -> Result<(), EngineError> {
+        let Some(first) = self.only.first() else {
+            return Ok(());
+        };
+        for name in &self.only {
+            if plan.get(name).is_none() {
+                return Err(GraphError::UnknownOnly {
+                    name: name.clone(),
+                    known: plan
+                        .stages
+                        .iter()
+                        .map(|s| s.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                }
+                .into());
+            }
+        }
+        let blocking = plan
+            .stages
+            .iter()
+            .find(|s| !self.only.contains(&s.name) && s.runs());
+        match blocking {
+            None => Ok(()),
+            Some(s) => Err(EngineError::UpstreamNotDone {
+                stage: first.clone(),
+                upstream: s.name.clone(),
+                decision: s.decision.to_string(),
+            }),
+        }
     }
 
     /// The run's tokio runtime (2 workers), with the signal handlers if wanted.

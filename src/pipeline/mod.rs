@@ -63,6 +63,8 @@ pub struct Options {
     pub cancel: Option<CancelToken>,
     /// Run only this stage and the stages it depends on (a study's shared work).
     pub until: Option<String>,
+    /// Run only these stages (`--only`): the stages they depend on must be done already.
+    pub only: Vec<String>,
 }
 
 /// A pipeline ready to run: its setup, work directory, OpenFOAM installation and case.
@@ -142,8 +144,14 @@ impl Pipeline {
         if let Some(last) = &opts.until {
             refs = with_ancestors(refs, last);
         }
+        if !opts.only.is_empty() && opts.only.iter().all(|o| refs.iter().any(|s| s.name() == o)) {
+            refs = opts.only.iter().fold(Vec::new(), |acc, o| {
+                union(acc, with_ancestors(refs.clone(), o))
+            });
+        }
         let mut engine = Engine::new(refs, &self.work, self.versions())?;
         engine.catch_signals = opts.catch_signals;
+        engine.only = opts.only.clone();
         engine.supervision.progress = if opts.progress {
             ProgressHub::auto()
         } else {
@@ -186,6 +194,16 @@ impl Pipeline {
     pub fn status(&self) -> Result<StatusReport, PlanError> {
         self.with_engine(&Options::default(), |e| e.status())
     }
+}
+
+/// The stages of `a` and those of `b` not in `a`, in `b`'s order after `a`'s.
+fn union<'s>(mut a: Vec<&'s dyn Stage>, b: Vec<&'s dyn Stage>) -> Vec<&'s dyn Stage> {
+    for s in b {
+        if !a.iter().any(|x| x.name() == s.name()) {
+            a.push(s);
+        }
+    }
+    a
 }
 
 /// `last` and every stage it depends on, directly or not (the order kept).

@@ -35,6 +35,17 @@ pub enum StudyError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error("--only applies to one case of a study: add --case ID")]
+    OnlyWithoutCase,
+    #[error(
+        "--only {a} and --only {b} run in different work directories ({dir_a} and {dir_b}): submit them separately"
+    )]
+    OnlyAcrossDirs {
+        a: String,
+        b: String,
+        dir_a: PathBuf,
+        dir_b: PathBuf,
+    },
     #[error("{failed} of {total} case(s) did not finish: {first}")]
     Cases {
         failed: usize,
@@ -68,6 +79,9 @@ pub struct StudyOptions {
     pub jobs: usize,
     /// Install the Ctrl-C / SIGTERM handler.
     pub catch_signals: bool,
+    /// Run only these stages of `case` (`--only`), in the work directory that owns them: the
+    /// case's, or for shared stages the store's.
+    pub only: Vec<String>,
 }
 
 /// A study: its cases, what they share, and where it works.
@@ -189,6 +203,13 @@ impl StudyRun {
     ) -> Result<Vec<CaseStatus>, StudyError> {
         self.check_force(&opts.force)?;
         let selected = self.selected(opts.case.as_deref())?;
+        if !opts.only.is_empty() {
+            let Some(&c) = selected.first().filter(|_| opts.case.is_some()) else {
+                return Err(StudyError::OnlyWithoutCase);
+            };
+            self.run_only(c, opts, progress)?;
+            return self.statuses();
+        }
         let _lock = WorkLock::acquire(&self.root)?;
         self.write_index()?;
         if opts.case.is_none() {
@@ -309,12 +330,85 @@ impl StudyRun {
             catch_signals: false,
             cancel: Some(cancel.clone()),
             until,
+            only: Vec::new(),
         };
         let mut log = run_log(pipeline.work()).map_err(|e| e.to_string())?;
         pipeline
             .run(&opts, &mut log)
             .map(|_| ())
             .map_err(|e| error_line(&e))
+    }
+
+    /// The stores case `c` is seeded from, deepest first.
+    fn store_chain(&self, c: usize) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut s = self.share.seed[c];
+        while let Some(k) = s {
+            out.push(k);
+            s = self.share.stores[k].from;
+        }
+        out
+    }
+
+    /// Where stage `stage` of case `c` runs: the shallowest store whose chain has it, else
+    /// the case itself.
+    pub fn owner(&self, c: usize, stage: &str) -> Unit {
+        self.store_chain(c)
+            .into_iter()
+            .rev()
+            .find(|&k| self.share.stores[k].chain.iter().any(|(s, _)| s == stage))
+            .map_or(Unit::Case(c), Unit::Store)
+    }
+
+    /// The work directory of a unit.
+    pub fn unit_dir(&self, u: Unit) -> &Path {
+        match u {
+            Unit::Store(k) => &self.share.stores[k].dir,
+            Unit::Case(c) => self.cases[c].pipeline.work(),
+        }
+    }
+
+    /// Run only `opts.only` of case `c` where they belong (see [`StudyOptions::only`]),
+    /// seeding that work directory from the store before it first. Holds no study lock: the
+    /// jobs of a cluster run several cases at once, each under its own work-directory lock.
+    fn run_only(
+        &self,
+        c: usize,
+        opts: &StudyOptions,
+        mut progress: Box<dyn Write + Send>,
+    ) -> Result<(), StudyError> {
+        let owners: Vec<Unit> = opts.only.iter().map(|s| self.owner(c, s)).collect();
+        if let Some(i) = owners.iter().position(|u| *u != owners[0]) {
+            return Err(StudyError::OnlyAcrossDirs {
+                a: opts.only[0].clone(),
+                b: opts.only[i].clone(),
+                dir_a: self.unit_dir(owners[0]).to_path_buf(),
+                dir_b: self.unit_dir(owners[i]).to_path_buf(),
+            });
+        }
+        let (pipeline, seed_from) = match owners[0] {
+            Unit::Store(k) => (&self.stores[k], self.share.stores[k].from),
+            Unit::Case(c) => (&self.cases[c].pipeline, self.share.seed[c]),
+        };
+        if let Some(k) = seed_from {
+            let s = &self.share.stores[k];
+            share::seed(&s.dir, pipeline.work(), &s.chain, false)?;
+        }
+        let run = Options {
+            force: opts.force.clone(),
+            progress: true,
+            catch_signals: opts.catch_signals,
+            only: opts.only.clone(),
+            ..Options::default()
+        };
+        let _ = writeln!(
+            progress,
+            "{}: {}",
+            dir_name(pipeline.work()),
+            opts.only.join(", ")
+        );
+        pipeline.run(&run, &mut progress)?;
+        Ok(())
     }
 
     /// Per case, where it stands (from its manifest).
@@ -386,6 +480,13 @@ impl StudyRun {
 
 /// The file that marks a study's work directory.
 pub const INDEX: &str = "study.json";
+
+/// Where a stage of a case runs: in a shared store, or in the case's own directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    Store(usize),
+    Case(usize),
+}
 
 /// What a task runs.
 #[derive(Debug, Clone, Copy)]
