@@ -19,6 +19,7 @@ pub mod atomic;
 pub mod build;
 pub mod cfd;
 pub mod engine;
+pub mod executor;
 pub mod physics;
 pub mod pipeline;
 pub mod report;

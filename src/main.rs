@@ -17,6 +17,7 @@ use pipeline::pipeline::{Options, Pipeline, PlanError, recorded_backend};
 use pipeline::results::{FlutterTimeRow, SummaryRow};
 use pipeline::spec::{AeroBackend, Spec, SpecError};
 
+mod slurm_cmd;
 mod study_cmd;
 
 /// Flutter of a span-morphing wing, from strip theory or from OpenFOAM simulations of the morph.
@@ -57,6 +58,22 @@ enum Command {
         /// be done. For a study, with --case: a shared stage runs in its store.
         #[arg(long, value_name = "STAGE")]
         only: Vec<String>,
+        /// Where the stages run: here, or as Slurm jobs [default: the spec's
+        /// `study.executor`, else local].
+        #[arg(long, value_enum)]
+        executor: Option<ExecutorArg>,
+        /// With --executor slurm: wait for the jobs, show their progress, exit with their
+        /// outcome (Ctrl-C cancels them).
+        #[arg(long)]
+        wait: bool,
+    },
+    /// Cancel the Slurm jobs a `run --executor slurm` submitted that are still queued or
+    /// running.
+    Cancel {
+        /// The pipeline spec (YAML).
+        file: PathBuf,
+        #[command(flatten)]
+        work: WorkDirArg,
     },
     /// Check a pipeline spec without running anything.
     Validate {
@@ -121,6 +138,15 @@ struct AeroArg {
     aero: Option<AeroBackendArg>,
 }
 
+/// Where the stages run.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ExecutorArg {
+    /// On this machine.
+    Local,
+    /// As Slurm batch jobs (the spec's `slurm` section).
+    Slurm,
+}
+
 /// Where the force histories of the CFD stages come from.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum AeroBackendArg {
@@ -167,7 +193,10 @@ fn exit_code(e: &anyhow::Error) -> u8 {
         Some(PlanError::Engine(EngineError::Cancelled { signal, .. })) => *signal,
         _ => match c.downcast_ref::<pipeline::study::StudyError>() {
             Some(pipeline::study::StudyError::Cancelled { signal }) => *signal,
-            _ => None,
+            _ => match c.downcast_ref::<pipeline::executor::slurm::SlurmError>() {
+                Some(pipeline::executor::slurm::SlurmError::Cancelled(_, signal)) => *signal,
+                _ => None,
+            },
         },
     });
     signal.map_or(1, |s| u8::try_from(128 + s).unwrap_or(1))
@@ -268,16 +297,36 @@ fn dispatch(cli: Cli) -> Result<()> {
             json,
             large,
             only,
+            executor,
+            wait,
             ..
-        } => run(
-            &file,
-            &work,
-            &aero,
-            (force, only),
-            quiet,
-            json,
-            large.allow_large,
-        ),
+        } => {
+            let spec = load(&file, &aero)?;
+            if slurm_cmd::executor(executor, &spec) == pipeline::spec::Executor::Slurm {
+                if !only.is_empty() || !force.is_empty() {
+                    anyhow::bail!(
+                        "--only and --force apply to the local executor (the Slurm jobs use them)"
+                    );
+                }
+                return submit(&file, &spec, &work, &aero, large.allow_large, (wait, quiet));
+            }
+            if wait {
+                anyhow::bail!("--wait applies to --executor slurm only");
+            }
+            run(
+                &file,
+                &work,
+                &aero,
+                (force, only),
+                quiet,
+                json,
+                large.allow_large,
+            )
+        }
+        Command::Cancel { file, work } => {
+            let spec = Spec::load(&file)?;
+            slurm_cmd::cancel(&work_dir(&spec, &work))
+        }
         Command::Status {
             file, work, aero, ..
         } => {
@@ -286,7 +335,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             let setup = Setup::resolve(&spec, &file, backend(&aero, Some(&dir)))?;
             let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
                 .with_context(|| file.display().to_string())?;
-            print!("{}", pipeline.status()?);
+            let text = pipeline.status()?.to_string();
+            print!(
+                "{}",
+                slurm_cmd::annotate(&text, &dir, &|_| PathBuf::from("."))?
+            );
             Ok(())
         }
         Command::Clean { file, work, .. } => {
@@ -302,6 +355,29 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `run --executor slurm` of a single pipeline.
+fn submit(
+    file: &Path,
+    spec: &Spec,
+    work: &WorkDirArg,
+    aero: &AeroArg,
+    allow_large: bool,
+    (wait, quiet): (bool, bool),
+) -> Result<()> {
+    slurm_cmd::pin_cores(spec);
+    let dir = work_dir(spec, work);
+    let setup = setup(spec, file, backend(aero, None), &dir, allow_large)?;
+    let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
+        .with_context(|| file.display().to_string())?;
+    let units = pipeline::executor::slurm::units::single(
+        &spec.name,
+        &pipeline,
+        &slurm_cmd::slurm_spec(spec),
+    )?;
+    let ctx = slurm_cmd::context(spec, file, &dir, aero, allow_large)?;
+    slurm_cmd::submit(&ctx, &units, 1, wait, quiet)
 }
 
 fn run(

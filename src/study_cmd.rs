@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 
 use pipeline::pipeline::Pipeline;
 use pipeline::pipeline::setup::Setup;
-use pipeline::spec::{Spec, Study};
+use pipeline::spec::{Executor, Spec, Study};
 use pipeline::study::{CaseRun, CaseStatus, StudyOptions, StudyRun, case_dir};
 
 use super::{AeroArg, Command, WorkDirArg, backend, work_dir};
@@ -19,7 +19,7 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
         Command::Run { file, case, .. }
         | Command::Status { file, case, .. }
         | Command::Clean { file, case, .. } => (file, case.case.as_deref()),
-        Command::Validate { file, .. } => (file, None),
+        Command::Validate { file, .. } | Command::Cancel { file, .. } => (file, None),
     };
     let Some(study) = Spec::load_study(file)? else {
         if case.is_some() {
@@ -56,10 +56,32 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
             large,
             jobs,
             only,
+            executor,
+            wait,
             ..
         } => {
             if *json {
                 bail!("--json is not available for studies; read results/cases.csv");
+            }
+            if super::slurm_cmd::executor(*executor, &study.base) == Executor::Slurm {
+                if case.is_some() || !only.is_empty() || !force.is_empty() {
+                    bail!(
+                        "--case, --only and --force apply to the local executor (the Slurm jobs use them)"
+                    );
+                }
+                super::slurm_cmd::pin_cores(&study.base);
+                let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
+                let units = pipeline::executor::slurm::units::study(
+                    &s,
+                    &super::slurm_cmd::slurm_spec(&study.base),
+                )?;
+                let ctx =
+                    super::slurm_cmd::context(&study.base, file, &s.root, aero, large.allow_large)?;
+                return super::slurm_cmd::submit(&ctx, &units, s.cases.len(), *wait, *quiet)
+                    .map(|()| true);
+            }
+            if *wait {
+                bail!("--wait applies to --executor slurm only");
             }
             let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
             let opts = StudyOptions {
@@ -73,8 +95,9 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
         }
         Command::Status { work, aero, .. } => {
             let s = prepare(&study, file, work, aero, None)?;
-            print!("{}", s.status_text(case)?);
+            print!("{}", status(&s, case)?);
         }
+        Command::Cancel { work, .. } => super::slurm_cmd::cancel(&work_dir(&study.base, work))?,
         Command::Clean { work, .. } => {
             let root = work_dir(&study.base, work);
             let dir = case.map_or_else(|| root.clone(), |id| case_dir(&root, id));
@@ -93,6 +116,30 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
         }
     }
     Ok(true)
+}
+
+/// The status text with the recorded Slurm jobs: beside each stage of one case (a shared
+/// stage's job is its store's), or beside each case's line.
+fn status(s: &StudyRun, case: Option<&str>) -> Result<String> {
+    let text = s.status_text(case)?;
+    let rel = |p: &Path| p.strip_prefix(&s.root).unwrap_or(p).to_path_buf();
+    if let Some(id) = case {
+        let c = s.selected(Some(id))?[0];
+        let dir_of = |stage: &str| rel(s.unit_dir(s.owner(c, stage)));
+        return super::slurm_cmd::annotate(&text, &s.root, &dir_of);
+    }
+    let Some((jobs, states)) = pipeline::executor::slurm::recorded_states(&s.root)? else {
+        return Ok(text);
+    };
+    let mut out = String::new();
+    for (line, c) in text.lines().zip(&s.cases) {
+        let dir = rel(c.pipeline.work());
+        out.push_str(&format!(
+            "{line}{}\n",
+            pipeline::executor::slurm::jobs_in(&dir, &jobs, &states)
+        ));
+    }
+    Ok(out)
 }
 
 /// Resolve every case (with the checks of a run when `allow_large` is given, else as

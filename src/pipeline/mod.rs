@@ -48,6 +48,11 @@ pub enum PlanError {
     /// The engine failed.
     #[error(transparent)]
     Engine(#[from] EngineError),
+    /// Inside a Slurm job, the solver ranks do not fit the allocation.
+    #[error(
+        "cfd.parallel.np is {np}{how}, but this Slurm job has {ntasks} task(s) (SLURM_NTASKS): submit it with --ntasks={np} or set cfd.parallel.np to {ntasks}"
+    )]
+    Allocation { np: u32, ntasks: u32, how: String },
 }
 
 /// How a run was asked for.
@@ -187,13 +192,52 @@ impl Pipeline {
             // The ranks chosen without `cfd.parallel`, said once.
             let _ = writeln!(out, "cfd: {}", r.reason);
         }
+        self.check_allocation(opts)?;
         self.with_engine(opts, |e| e.run(&opts.force, out))
+    }
+
+    /// Inside a Slurm job (`SLURM_NTASKS` set): the solver stages this run would run need
+    /// their ranks to match the allocation (an explicit `cfd.parallel.np` exactly; ranks chosen
+    /// by the program at most the tasks).
+    fn check_allocation(&self, opts: &Options) -> Result<(), PlanError> {
+        let (Some(cfd), Some(ntasks)) = (&self.setup.cfd, slurm_ntasks()) else {
+            return Ok(());
+        };
+        let np = cfd.execution.np.max(1);
+        let chosen = cfd.ranks.is_some();
+        if (chosen && np <= ntasks) || (!chosen && np == ntasks) {
+            return Ok(());
+        }
+        let plan = self.with_engine(opts, |e| e.plan(&opts.force))?;
+        let solver = plan.stages.iter().any(|s| {
+            s.runs()
+                && ["init", "morph", "settle"].contains(&s.name.as_str())
+                && (opts.only.is_empty() || opts.only.contains(&s.name))
+        });
+        if !solver || np == 1 {
+            return Ok(());
+        }
+        let how = if chosen {
+            " (chosen by the program)"
+        } else {
+            ""
+        };
+        Err(PlanError::Allocation {
+            np,
+            ntasks,
+            how: how.to_string(),
+        })
     }
 
     /// The status of every stage.
     pub fn status(&self) -> Result<StatusReport, PlanError> {
         self.with_engine(&Options::default(), |e| e.status())
     }
+}
+
+/// `SLURM_NTASKS` of the Slurm job this process runs in, if any.
+fn slurm_ntasks() -> Option<u32> {
+    std::env::var("SLURM_NTASKS").ok()?.trim().parse().ok()
 }
 
 /// The stages of `a` and those of `b` not in `a`, in `b`'s order after `a`'s.

@@ -20,6 +20,7 @@ pub mod flight;
 pub mod modes;
 pub mod range;
 pub mod report;
+pub mod slurm;
 pub mod study;
 pub mod wing;
 
@@ -37,8 +38,9 @@ pub use flight::{FlightSpec, FlutterSettingsSpec, MorphSpec};
 pub use modes::{DampingSpec, ModeShapes, ModesSpec};
 pub use range::RangeSpec;
 pub use report::{DampingChoice, F06States, FrequencyChoice, ReportSpec};
+pub use slurm::{MpiLauncher, SlurmSpec};
 pub use source::MAX_SPEC_BYTES;
-pub use study::{Combine, Study, StudyCase, StudySpec};
+pub use study::{Combine, Executor, Study, StudyCase, StudySpec};
 pub use wing::{
     BoxBeamSpec, MassFractionsSpec, TelescopicWingSpec, TypicalSectionSpec, UniformWingSpec,
     WingSpec,
@@ -81,6 +83,9 @@ pub struct Spec {
     /// A parameter study: the cases are this spec with the listed values substituted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub study: Option<StudySpec>,
+    /// How `--executor slurm` submits the run to a Slurm cluster.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slurm: Option<SlurmSpec>,
 }
 
 impl Spec {
@@ -192,6 +197,9 @@ impl Spec {
             cfd.check_against(c, self.flight.density, chord);
         }
         if let Some(s) = &self.study {
+            s.check(c);
+        }
+        if let Some(s) = &self.slurm {
             s.check(c);
         }
     }

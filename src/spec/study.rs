@@ -36,6 +36,21 @@ pub struct StudySpec {
     /// `cfd.wing.alpha_deg`, beside each case's single-angle C_L/α.
     #[serde(default)]
     pub slope_from_alpha_pairs: bool,
+    /// Where `pipeline run` runs the cases: `local` (default) or `slurm` (as
+    /// `--executor slurm`).
+    #[serde(default)]
+    pub executor: Executor,
+}
+
+/// Where a run's stages run.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Executor {
+    /// On this machine, in this process.
+    #[default]
+    Local,
+    /// As jobs of a Slurm cluster (the `slurm` section).
+    Slurm,
 }
 
 /// How the lists of `vary` combine.
@@ -571,6 +586,7 @@ mod tests {
             ]),
             combine: Combine::Product,
             slope_from_alpha_pairs: false,
+            executor: Executor::Local,
         };
         let l = labels(&s);
         assert_eq!(
@@ -599,6 +615,7 @@ mod tests {
             ]),
             combine: Combine::Product,
             slope_from_alpha_pairs: false,
+            executor: Executor::Local,
         };
         assert_eq!(s.combinations(), [[0, 0], [0, 1], [1, 0], [1, 1]]);
         s.combine = Combine::Zip;

@@ -145,6 +145,11 @@ impl StudyRun {
         })
     }
 
+    /// The pipeline of store `k` (in its directory, with its first case's setup).
+    pub fn store_pipeline(&self, k: usize) -> &Pipeline {
+        &self.stores[k]
+    }
+
     /// The cases a run or status covers: one (`--case`) or all.
     pub fn selected(&self, case: Option<&str>) -> Result<Vec<usize>, StudyError> {
         match case {

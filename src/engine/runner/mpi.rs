@@ -16,11 +16,26 @@ pub fn running_as_root() -> bool {
     unsafe { libc::geteuid() == 0 }
 }
 
+/// The launcher: `srun` when `PIPELINE_MPI_LAUNCHER=srun` (a Slurm job of a run whose spec
+/// says `slurm.mpi_launcher: srun`), else Open MPI's `mpirun`.
+pub fn launcher() -> &'static str {
+    match std::env::var("PIPELINE_MPI_LAUNCHER").as_deref() {
+        Ok("srun") => "srun",
+        _ => "mpirun",
+    }
+}
+
 /// Program and arguments for `np` ranks: unchanged for `np <= 1`, otherwise
-/// `mpirun -np N [--allow-run-as-root] app args...`.
+/// `mpirun -np N [--allow-run-as-root] app args...` (or `srun --ntasks=N app args...`, see
+/// [`launcher`]).
 pub fn mpi_command(np: usize, app: &str, args: &[String], as_root: bool) -> (String, Vec<String>) {
     if np <= 1 {
         return (app.to_string(), args.to_vec());
+    }
+    if launcher() == "srun" {
+        let mut out = vec![format!("--ntasks={np}"), app.to_string()];
+        out.extend(args.iter().cloned());
+        return ("srun".to_string(), out);
     }
     let mut out = vec!["-np".to_string(), np.to_string()];
     if as_root {

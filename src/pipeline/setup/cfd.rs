@@ -203,8 +203,7 @@ impl CfdSetup {
         ) else {
             return;
         };
-        let cores = std::thread::available_parallelism().map_or(1, usize::from);
-        let choice = super::ranks::choose(cells, steps, cores);
+        let choice = super::ranks::choose(cells, steps, super::ranks::cores());
         if choice.np != self.execution.np {
             self.execution.np = choice.np;
             self.case = self.inputs.case_params(&self.execution);

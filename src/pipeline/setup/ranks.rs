@@ -28,6 +28,22 @@ pub struct RankChoice {
     pub reason: String,
 }
 
+/// The cores the choice counts: `PIPELINE_CORES` when set (the Slurm executor sets it in
+/// every job of a run, so that each job, whatever its allocation, chooses the ranks, and so
+/// the fingerprints, the submitter chose), else `SLURM_NTASKS` inside a Slurm job, else the
+/// machine's.
+pub fn cores() -> usize {
+    let var = |name: &str| {
+        std::env::var(name)
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+            .filter(|&n| n > 0)
+    };
+    var("PIPELINE_CORES")
+        .or_else(|| var("SLURM_NTASKS"))
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+}
+
 /// np = min(cores, ⌊cells / 5000⌋) when cells × steps ≥ 10⁶, else 1.
 pub fn choose(cells: f64, steps: f64, cores: usize) -> RankChoice {
     let cell_steps = cells * steps;
