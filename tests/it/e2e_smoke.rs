@@ -25,7 +25,7 @@ use crate::util::{BIN, copy_dir, describe, have_openfoam, pipeline, repo, scratc
 
 /// Allowed relative difference between a resumed run and the uninterrupted one (see the
 /// module comment).
-const RESTART_RTOL: f64 = 5e-4;
+pub(crate) const RESTART_RTOL: f64 = 5e-4;
 
 // ---- helpers ------------------------------------------------------------------------------
 
@@ -285,7 +285,7 @@ fn rel(a: f64, b: f64, scale: f64) -> f64 {
 
 /// `forces.csv` of `got` equals `want` row by row: same times and phases, force components
 /// within `rtol` of the force magnitude. Returns the largest relative difference.
-fn compare_forces(got: &Path, want: &Path, rtol: f64) -> f64 {
+pub(crate) fn compare_forces(got: &Path, want: &Path, rtol: f64) -> f64 {
     let (g, w) = (read_csv(got), read_csv(want));
     assert_eq!(g.len(), w.len(), "forces.csv row counts differ");
     let mut worst: f64 = 0.0;

@@ -22,6 +22,7 @@ mod plot_vg;
 mod results_crossings;
 mod runner_openfoam;
 mod runner_supervise;
+mod slurm;
 mod spec_corpus;
 mod stages_engine;
 mod study;
