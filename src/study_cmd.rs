@@ -91,7 +91,7 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
                 catch_signals: true,
                 only: only.clone(),
             };
-            run(&s, &opts, *quiet || !only.is_empty())?;
+            run(&s, &opts, *quiet)?;
         }
         Command::Status { work, aero, .. } => {
             let s = prepare(&study, file, work, aero, None)?;
@@ -199,7 +199,7 @@ fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool) -> Result<()> {
     let statuses = s
         .run(opts, progress)
         .with_context(|| format!("study `{}` failed", s.name))?;
-    if quiet {
+    if quiet || !opts.only.is_empty() {
         return Ok(());
     }
     println!(

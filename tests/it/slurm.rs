@@ -232,3 +232,148 @@ fn slurm_smoke_case_resumes_after_scancel_and_equals_a_local_run() {
     );
     eprintln!("resumed through Slurm vs local: largest relative force difference {worst:.2e}");
 }
+
+#[test]
+fn only_runs_one_stage_where_it_belongs_and_refuses_missing_upstream_work() {
+    // No Slurm needed: `--only` is what every job runs.
+    let d = scratch("only_stage");
+    let file = shared_study(d.path());
+    let f = file.to_str().unwrap();
+    let w = d.path().join("w");
+    let w_s = w.to_str().unwrap();
+    let case = "duration-0.4_ei-80000";
+    let o = pipeline(&[
+        "run",
+        f,
+        "--work-dir",
+        w_s,
+        "--case",
+        case,
+        "--only",
+        "slopes",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", describe(&o));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains(
+            "--only slopes: its upstream stage forces is not done (pending); run it first"
+        ),
+        "{err}"
+    );
+    let o = pipeline(&["run", f, "--work-dir", w_s, "--only", "forces"]);
+    assert!(text(&o.stderr).contains("--only applies to one case of a study: add --case ID"));
+    // The shared stages run in their store, once; the case's own flutter after seeding.
+    run_ok(&[
+        "run",
+        f,
+        "--work-dir",
+        w_s,
+        "--case",
+        case,
+        "--only",
+        "forces",
+        "--only",
+        "slopes",
+    ]);
+    let stores: Vec<_> = std::fs::read_dir(w.join("shared"))
+        .unwrap()
+        .flatten()
+        .collect();
+    assert_eq!(stores.len(), 1);
+    assert!(stores[0].path().join("results/slopes.csv").is_file());
+    assert!(
+        !w.join("cases")
+            .join(case)
+            .join("results/slopes.csv")
+            .exists()
+    );
+    let out = run_ok(&[
+        "run",
+        f,
+        "--work-dir",
+        w_s,
+        "--case",
+        case,
+        "--only",
+        "flutter",
+    ]);
+    assert!(
+        out.contains("flutter: runs (pending)") && !out.contains("report: runs"),
+        "{out}"
+    );
+    let again = run_ok(&[
+        "run",
+        f,
+        "--work-dir",
+        w_s,
+        "--case",
+        case,
+        "--only",
+        "flutter",
+    ]);
+    assert!(again.contains("flutter: done, skipped"), "{again}");
+    let o = pipeline(&[
+        "run",
+        f,
+        "--work-dir",
+        w_s,
+        "--case",
+        case,
+        "--only",
+        "flutter",
+        "--only",
+        "mesh",
+    ]);
+    assert!(
+        text(&o.stderr).contains("--only mesh: no such stage"),
+        "{}",
+        describe(&o)
+    );
+}
+
+#[test]
+fn a_solver_stage_refuses_an_allocation_that_does_not_fit_its_ranks() {
+    if !have_openfoam() {
+        return;
+    }
+    let d = scratch("slurm_alloc");
+    let t = std::fs::read_to_string(shipped("span_extension_smoke")).unwrap();
+    let t = t.replace(
+        "  slopes: {window",
+        "  parallel: {np: 2}\n  slopes: {window",
+    );
+    let file = d.path().join("np2.yaml");
+    std::fs::write(&file, t).unwrap();
+    let w = d.path().join("w");
+    let o = Command::new(crate::util::BIN)
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--work-dir",
+            w.to_str().unwrap(),
+            "--only",
+            "geometry",
+        ])
+        .env("SLURM_NTASKS", "1")
+        .output()
+        .unwrap();
+    // The geometry is no solver stage: it runs in a 1-task allocation.
+    assert!(o.status.success(), "{}", describe(&o));
+    let o = Command::new(crate::util::BIN)
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--work-dir",
+            w.to_str().unwrap(),
+        ])
+        .env("SLURM_NTASKS", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", describe(&o));
+    assert!(
+        text(&o.stderr)
+            .contains("cfd.parallel.np is 2, but this Slurm job has 1 task(s) (SLURM_NTASKS)"),
+        "{}",
+        describe(&o)
+    );
+}

@@ -259,7 +259,11 @@ pub fn recorded_states(root: &Path) -> Result<Option<(Jobs, States)>, SlurmError
         return Ok(None);
     }
     let jobs = Jobs::load(root)?;
-    let states = cli::states(&jobs.ids())?;
+    let states = match cli::states(&jobs.ids()) {
+        // No Slurm on this machine (status read elsewhere): the states show as `?`.
+        Err(SlurmError::Spawn { .. }) => States::new(),
+        other => other?,
+    };
     Ok(Some((jobs, states)))
 }
 
@@ -300,5 +304,48 @@ pub fn jobs_in(dir: &Path, jobs: &Jobs, states: &BTreeMap<String, JobStatus>) ->
         String::new()
     } else {
         format!("  [slurm {}]", words.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_outcome_names_the_job_that_failed_by_itself() {
+        let rec = |id: &str, label: &str| JobRecord {
+            key: label.into(),
+            id: id.into(),
+            label: label.into(),
+            work_dir: ".".into(),
+            stages: vec![],
+            script: "s".into(),
+            log: format!("slurm/log/{id}.out").into(),
+            after: vec![],
+        };
+        let jobs = Jobs {
+            jobs: vec![rec("1", "mesh"), rec("2", "init"), rec("3", "final")],
+        };
+        let st = |s: &str, r: &str| JobStatus {
+            state: JobState::parse(s),
+            reason: r.into(),
+        };
+        let ids: Vec<String> = ["1", "2", "3"].iter().map(|s| s.to_string()).collect();
+        let states: States = [
+            ("1".to_string(), st("COMPLETED", "None")),
+            ("3".to_string(), st("CANCELLED", "DependencyNeverSatisfied")),
+            ("2".to_string(), st("FAILED", "NonZeroExitCode")),
+        ]
+        .into();
+        let e = outcome(&jobs, &ids, &states).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "job 2 (init) ended FAILED (NonZeroExitCode); its log: slurm/log/2.out"
+        );
+        let ok: States = ids
+            .iter()
+            .map(|i| (i.clone(), st("COMPLETED", "None")))
+            .collect();
+        assert!(outcome(&jobs, &ids, &ok).is_ok());
     }
 }
