@@ -121,7 +121,9 @@ pub(super) fn submit(
 
 /// A runtime whose only task turns Ctrl-C / SIGTERM into `cancel`.
 fn signal_runtime(cancel: &CancelToken) -> Result<tokio::runtime::Runtime> {
-    let rt = tokio::runtime::Builder::new_current_thread()
+    // A worker thread of its own: the waiting loop is plain blocking code.
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
         .enable_all()
         .build()
         .context("cannot start the signal handler")?;
