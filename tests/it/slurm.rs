@@ -377,3 +377,63 @@ fn a_solver_stage_refuses_an_allocation_that_does_not_fit_its_ranks() {
         describe(&o)
     );
 }
+
+#[test]
+fn cancel_and_a_terminated_waiting_submitter_cancel_the_queued_jobs() {
+    if !have_slurm() {
+        return;
+    }
+    let d = scratch("slurm_cancel");
+    // Jobs held for a minute (`--begin`), so that they are still queued when cancelled.
+    let file = shared_study(d.path());
+    let mut t = std::fs::read_to_string(&file).unwrap();
+    t.push_str("slurm:\n  sbatch_args: [\"--begin=now+60\"]\n");
+    std::fs::write(&file, t).unwrap();
+    let f = file.to_str().unwrap();
+    let w = d.path().join("w");
+    let w_s = w.to_str().unwrap();
+    run_ok(&["run", f, "--work-dir", w_s, "--executor", "slurm"]);
+    let ids: Vec<String> = jobs(&w)
+        .iter()
+        .map(|r| r["id"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(ids.len(), 3);
+    assert!(ids.iter().all(|i| state(i) == "PENDING"), "{ids:?}");
+    let out = run_ok(&["cancel", f, "--work-dir", w_s]);
+    assert!(out.contains("cancelled 3 Slurm job(s)"), "{out}");
+    wait_for(Duration::from_secs(30), "the jobs to be cancelled", || {
+        ids.iter().all(|i| state(i) == "CANCELLED")
+    });
+    // A waiting submitter stopped by SIGTERM cancels what it submitted and exits 143.
+    let child = Command::new(crate::util::BIN)
+        .args(["run", f, "--work-dir", w_s, "--executor", "slurm", "--wait"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for(Duration::from_secs(30), "the new submission", || {
+        jobs(&w)
+            .iter()
+            .all(|r| !ids.contains(&r["id"].as_str().unwrap().to_string()))
+    });
+    // The submitter installs its signal handler right after the last `sbatch`.
+    std::thread::sleep(Duration::from_millis(1000));
+    // SAFETY: signalling the child this test started, by its pid.
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(143), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("cancelled 3 job(s)"),
+        "{}",
+        text(&o.stderr)
+    );
+    let fresh: Vec<String> = jobs(&w)
+        .iter()
+        .map(|r| r["id"].as_str().unwrap().to_string())
+        .collect();
+    wait_for(
+        Duration::from_secs(30),
+        "the waited jobs to be cancelled",
+        || fresh.iter().all(|i| state(i) == "CANCELLED"),
+    );
+}
