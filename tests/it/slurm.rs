@@ -116,6 +116,11 @@ fn slurm_study_submits_shared_stores_once_and_equals_the_local_executor() {
         status.contains(&format!("forces: done  [slurm job {store_job} COMPLETED]")),
         "{status}"
     );
+    let final_job = recs[2]["id"].as_str().unwrap();
+    assert!(
+        status.contains(&format!("flutter: done  [slurm job {final_job} COMPLETED]")),
+        "{status}"
+    );
 }
 
 /// The state of job `id` (`squeue --states=all`).

@@ -280,7 +280,14 @@ pub fn annotate(
     for line in text.lines() {
         out.push_str(line);
         let stage = line.split(':').next().unwrap_or_default();
-        if let Some(j) = jobs.for_stage(&dir_of(stage), stage) {
+        let job = jobs.for_stage(&dir_of(stage), stage).or_else(|| {
+            // Flutter and report run in the final job.
+            plan::FINAL_STAGES
+                .contains(&stage)
+                .then(|| jobs.get("final"))
+                .flatten()
+        });
+        if let Some(j) = job {
             let state = states.get(&j.id).map_or("?", |s| s.state.word());
             out.push_str(&format!("  [slurm job {} {state}]", j.id));
         }
