@@ -264,30 +264,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             work,
             aero,
             large,
-        } => {
-            let spec = load(&file, &aero)?;
-            let dir = work_dir(&spec, &work);
-            let setup = setup(
-                &spec,
-                &file,
-                backend(&aero, Some(&dir)),
-                &dir,
-                large.allow_large,
-            )?;
-            println!(
-                "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
-                file.display(),
-                spec.aero.len(),
-                spec.extensions().len(),
-                spec.speeds().len(),
-                setup.cfd.as_ref().map_or(String::new(), |c| format!(
-                    ", CFD backend {:?}",
-                    c.backend
-                )
-                .to_lowercase())
-            );
-            Ok(())
-        }
+        } => validate(&file, &work, &aero, large.allow_large),
         Command::Run {
             file,
             work,
@@ -355,6 +332,26 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `pipeline validate`: the spec and everything a run would check, without running.
+fn validate(file: &Path, work: &WorkDirArg, aero: &AeroArg, allow_large: bool) -> Result<()> {
+    let spec = load(file, aero)?;
+    let dir = work_dir(&spec, work);
+    let setup = setup(&spec, file, backend(aero, Some(&dir)), &dir, allow_large)?;
+    println!(
+        "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
+        file.display(),
+        spec.aero.len(),
+        spec.extensions().len(),
+        spec.speeds().len(),
+        setup
+            .cfd
+            .as_ref()
+            .map_or(String::new(), |c| format!(", CFD backend {:?}", c.backend)
+                .to_lowercase())
+    );
+    Ok(())
 }
 
 /// `run --executor slurm` of a single pipeline.

@@ -69,15 +69,7 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
                         "--case, --only and --force apply to the local executor (the Slurm jobs use them)"
                     );
                 }
-                super::slurm_cmd::pin_cores(&study.base);
-                let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
-                let units = pipeline::executor::slurm::units::study(
-                    &s,
-                    &super::slurm_cmd::slurm_spec(&study.base),
-                )?;
-                let ctx =
-                    super::slurm_cmd::context(&study.base, file, &s.root, aero, large.allow_large)?;
-                return super::slurm_cmd::submit(&ctx, &units, s.cases.len(), *wait, *quiet)
+                return submit(&study, file, work, aero, (large.allow_large, *wait, *quiet))
                     .map(|()| true);
             }
             if *wait {
@@ -98,24 +90,44 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
             print!("{}", status(&s, case)?);
         }
         Command::Cancel { work, .. } => super::slurm_cmd::cancel(&work_dir(&study.base, work))?,
-        Command::Clean { work, .. } => {
-            let root = work_dir(&study.base, work);
-            let dir = case.map_or_else(|| root.clone(), |id| case_dir(&root, id));
-            if let Some(id) = case
-                && study.case(id).is_none()
-            {
-                bail!("no case `{id}` in the study");
-            }
-            if pipeline::study::clean(&root, case)
-                .with_context(|| format!("cannot clean {}", dir.display()))?
-            {
-                println!("removed {}", dir.display());
-            } else {
-                println!("nothing to clean: {} does not exist", dir.display());
-            }
-        }
+        Command::Clean { work, .. } => clean(&study, work, case)?,
     }
     Ok(true)
+}
+
+/// `pipeline clean` of a study, or of one case.
+fn clean(study: &Study, work: &WorkDirArg, case: Option<&str>) -> Result<()> {
+    let root = work_dir(&study.base, work);
+    let dir = case.map_or_else(|| root.clone(), |id| case_dir(&root, id));
+    if let Some(id) = case
+        && study.case(id).is_none()
+    {
+        bail!("no case `{id}` in the study");
+    }
+    if pipeline::study::clean(&root, case)
+        .with_context(|| format!("cannot clean {}", dir.display()))?
+    {
+        println!("removed {}", dir.display());
+    } else {
+        println!("nothing to clean: {} does not exist", dir.display());
+    }
+    Ok(())
+}
+
+/// `run --executor slurm` of a study: its stores and cases as Slurm jobs.
+fn submit(
+    study: &Study,
+    file: &Path,
+    work: &WorkDirArg,
+    aero: &AeroArg,
+    (allow_large, wait, quiet): (bool, bool, bool),
+) -> Result<()> {
+    super::slurm_cmd::pin_cores(&study.base);
+    let s = prepare(study, file, work, aero, Some(allow_large))?;
+    let slurm = super::slurm_cmd::slurm_spec(&study.base);
+    let units = pipeline::executor::slurm::units::study(&s, &slurm)?;
+    let ctx = super::slurm_cmd::context(&study.base, file, &s.root, aero, allow_large)?;
+    super::slurm_cmd::submit(&ctx, &units, s.cases.len(), wait, quiet)
 }
 
 /// The status text with the recorded Slurm jobs: beside each stage of one case (a shared
