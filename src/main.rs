@@ -17,6 +17,7 @@ use pipeline::pipeline::{Options, Pipeline, PlanError, recorded_backend};
 use pipeline::results::{FlutterTimeRow, SummaryRow};
 use pipeline::spec::{AeroBackend, Spec, SpecError};
 
+mod slurm_cmd;
 mod study_cmd;
 
 /// Flutter of a span-morphing wing, from strip theory or from OpenFOAM simulations of the morph.
@@ -53,6 +54,26 @@ enum Command {
         /// A study's cases run at once [default: the cores divided by the cases' MPI ranks].
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
         jobs: Option<u32>,
+        /// Run only this stage (repeatable), with the normal resume; the stages it needs must
+        /// be done. For a study, with --case: a shared stage runs in its store.
+        #[arg(long, value_name = "STAGE")]
+        only: Vec<String>,
+        /// Where the stages run: here, or as Slurm jobs [default: the spec's
+        /// `study.executor`, else local].
+        #[arg(long, value_enum)]
+        executor: Option<ExecutorArg>,
+        /// With --executor slurm: wait for the jobs, show their progress, exit with their
+        /// outcome (Ctrl-C cancels them).
+        #[arg(long)]
+        wait: bool,
+    },
+    /// Cancel the Slurm jobs a `run --executor slurm` submitted that are still queued or
+    /// running.
+    Cancel {
+        /// The pipeline spec (YAML).
+        file: PathBuf,
+        #[command(flatten)]
+        work: WorkDirArg,
     },
     /// Check a pipeline spec without running anything.
     Validate {
@@ -117,6 +138,15 @@ struct AeroArg {
     aero: Option<AeroBackendArg>,
 }
 
+/// Where the stages run.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ExecutorArg {
+    /// On this machine.
+    Local,
+    /// As Slurm batch jobs (the spec's `slurm` section).
+    Slurm,
+}
+
 /// Where the force histories of the CFD stages come from.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum AeroBackendArg {
@@ -163,7 +193,10 @@ fn exit_code(e: &anyhow::Error) -> u8 {
         Some(PlanError::Engine(EngineError::Cancelled { signal, .. })) => *signal,
         _ => match c.downcast_ref::<pipeline::study::StudyError>() {
             Some(pipeline::study::StudyError::Cancelled { signal }) => *signal,
-            _ => None,
+            _ => match c.downcast_ref::<pipeline::executor::slurm::SlurmError>() {
+                Some(pipeline::executor::slurm::SlurmError::Cancelled(_, signal)) => *signal,
+                _ => None,
+            },
         },
     });
     signal.map_or(1, |s| u8::try_from(128 + s).unwrap_or(1))
@@ -231,30 +264,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             work,
             aero,
             large,
-        } => {
-            let spec = load(&file, &aero)?;
-            let dir = work_dir(&spec, &work);
-            let setup = setup(
-                &spec,
-                &file,
-                backend(&aero, Some(&dir)),
-                &dir,
-                large.allow_large,
-            )?;
-            println!(
-                "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
-                file.display(),
-                spec.aero.len(),
-                spec.extensions().len(),
-                spec.speeds().len(),
-                setup.cfd.as_ref().map_or(String::new(), |c| format!(
-                    ", CFD backend {:?}",
-                    c.backend
-                )
-                .to_lowercase())
-            );
-            Ok(())
-        }
+        } => validate(&file, &work, &aero, large.allow_large),
         Command::Run {
             file,
             work,
@@ -263,8 +273,37 @@ fn dispatch(cli: Cli) -> Result<()> {
             quiet,
             json,
             large,
+            only,
+            executor,
+            wait,
             ..
-        } => run(&file, &work, &aero, force, quiet, json, large.allow_large),
+        } => {
+            let spec = load(&file, &aero)?;
+            if slurm_cmd::executor(executor, &spec) == pipeline::spec::Executor::Slurm {
+                if !only.is_empty() || !force.is_empty() {
+                    anyhow::bail!(
+                        "--only and --force apply to the local executor (the Slurm jobs use them)"
+                    );
+                }
+                return submit(&file, &spec, &work, &aero, large.allow_large, (wait, quiet));
+            }
+            if wait {
+                anyhow::bail!("--wait applies to --executor slurm only");
+            }
+            run(
+                &file,
+                &work,
+                &aero,
+                (force, only),
+                quiet,
+                json,
+                large.allow_large,
+            )
+        }
+        Command::Cancel { file, work } => {
+            let spec = Spec::load(&file)?;
+            slurm_cmd::cancel(&work_dir(&spec, &work))
+        }
         Command::Status {
             file, work, aero, ..
         } => {
@@ -273,7 +312,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             let setup = Setup::resolve(&spec, &file, backend(&aero, Some(&dir)))?;
             let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
                 .with_context(|| file.display().to_string())?;
-            print!("{}", pipeline.status()?);
+            let text = pipeline.status()?.to_string();
+            print!(
+                "{}",
+                slurm_cmd::annotate(&text, &dir, &|_| PathBuf::from("."))?
+            );
             Ok(())
         }
         Command::Clean { file, work, .. } => {
@@ -291,11 +334,54 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
+/// `pipeline validate`: the spec and everything a run would check, without running.
+fn validate(file: &Path, work: &WorkDirArg, aero: &AeroArg, allow_large: bool) -> Result<()> {
+    let spec = load(file, aero)?;
+    let dir = work_dir(&spec, work);
+    let setup = setup(&spec, file, backend(aero, Some(&dir)), &dir, allow_large)?;
+    println!(
+        "{}: ok ({} aerodynamic variant(s), {} morph state(s), {} speeds{})",
+        file.display(),
+        spec.aero.len(),
+        spec.extensions().len(),
+        spec.speeds().len(),
+        setup
+            .cfd
+            .as_ref()
+            .map_or(String::new(), |c| format!(", CFD backend {:?}", c.backend)
+                .to_lowercase())
+    );
+    Ok(())
+}
+
+/// `run --executor slurm` of a single pipeline.
+fn submit(
+    file: &Path,
+    spec: &Spec,
+    work: &WorkDirArg,
+    aero: &AeroArg,
+    allow_large: bool,
+    (wait, quiet): (bool, bool),
+) -> Result<()> {
+    slurm_cmd::pin_cores(spec);
+    let dir = work_dir(spec, work);
+    let setup = setup(spec, file, backend(aero, None), &dir, allow_large)?;
+    let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
+        .with_context(|| file.display().to_string())?;
+    let units = pipeline::executor::slurm::units::single(
+        &spec.name,
+        &pipeline,
+        &slurm_cmd::slurm_spec(spec),
+    )?;
+    let ctx = slurm_cmd::context(spec, file, &dir, aero, allow_large)?;
+    slurm_cmd::submit(&ctx, &units, 1, wait, quiet)
+}
+
 fn run(
     file: &Path,
     work: &WorkDirArg,
     aero: &AeroArg,
-    force: Vec<String>,
+    (force, only): (Vec<String>, Vec<String>),
     quiet: bool,
     json: bool,
     allow_large: bool,
@@ -307,10 +393,12 @@ fn run(
     let t0 = std::time::Instant::now();
     let pipeline = Pipeline::new(setup, &dir, std::env::args().collect())
         .with_context(|| file.display().to_string())?;
+    let partial = !only.is_empty();
     let opts = Options {
         force,
         progress: !quiet,
         catch_signals: true,
+        only,
         ..Options::default()
     };
     let mut out: Box<dyn std::io::Write> = if quiet {
@@ -338,7 +426,9 @@ fn run(
     if quiet {
         return Ok(());
     }
-    if cfd {
+    if partial {
+        // `--only`: the results need not exist yet.
+    } else if cfd {
         print_cfd_summary(&results.join("flutter_vs_time.csv"))?;
     } else if report.ran.iter().any(|s| s == "flutter") {
         print_summary(&results.join("flutter_summary.csv"))?;

@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 
 use pipeline::pipeline::Pipeline;
 use pipeline::pipeline::setup::Setup;
-use pipeline::spec::{Spec, Study};
+use pipeline::spec::{Executor, Spec, Study};
 use pipeline::study::{CaseRun, CaseStatus, StudyOptions, StudyRun, case_dir};
 
 use super::{AeroArg, Command, WorkDirArg, backend, work_dir};
@@ -19,7 +19,7 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
         Command::Run { file, case, .. }
         | Command::Status { file, case, .. }
         | Command::Clean { file, case, .. } => (file, case.case.as_deref()),
-        Command::Validate { file, .. } => (file, None),
+        Command::Validate { file, .. } | Command::Cancel { file, .. } => (file, None),
     };
     let Some(study) = Spec::load_study(file)? else {
         if case.is_some() {
@@ -55,39 +55,100 @@ pub(super) fn dispatch(cmd: &Command) -> Result<bool> {
             json,
             large,
             jobs,
+            only,
+            executor,
+            wait,
             ..
         } => {
+            if super::slurm_cmd::executor(*executor, &study.base) == Executor::Slurm {
+                if case.is_some() || !only.is_empty() || !force.is_empty() {
+                    bail!(
+                        "--case, --only and --force apply to the local executor (the Slurm jobs use them)"
+                    );
+                }
+                return submit(&study, file, work, aero, (large.allow_large, *wait, *quiet))
+                    .map(|()| true);
+            }
+            if *wait {
+                bail!("--wait applies to --executor slurm only");
+            }
             let s = prepare(&study, file, work, aero, Some(large.allow_large))?;
             let opts = StudyOptions {
                 force: force.clone(),
                 case: case.map(str::to_string),
                 jobs: jobs.map_or(0, |j| j as usize),
                 catch_signals: true,
+                only: only.clone(),
             };
             run(&s, &opts, *quiet, *json)?;
         }
         Command::Status { work, aero, .. } => {
             let s = prepare(&study, file, work, aero, None)?;
-            print!("{}", s.status_text(case)?);
+            print!("{}", status(&s, case)?);
         }
-        Command::Clean { work, .. } => {
-            let root = work_dir(&study.base, work);
-            let dir = case.map_or_else(|| root.clone(), |id| case_dir(&root, id));
-            if let Some(id) = case
-                && study.case(id).is_none()
-            {
-                bail!("no case `{id}` in the study");
-            }
-            if pipeline::study::clean(&root, case)
-                .with_context(|| format!("cannot clean {}", dir.display()))?
-            {
-                println!("removed {}", dir.display());
-            } else {
-                println!("nothing to clean: {} does not exist", dir.display());
-            }
-        }
+        Command::Cancel { work, .. } => super::slurm_cmd::cancel(&work_dir(&study.base, work))?,
+        Command::Clean { work, .. } => clean(&study, work, case)?,
     }
     Ok(true)
+}
+
+/// `pipeline clean` of a study, or of one case.
+fn clean(study: &Study, work: &WorkDirArg, case: Option<&str>) -> Result<()> {
+    let root = work_dir(&study.base, work);
+    let dir = case.map_or_else(|| root.clone(), |id| case_dir(&root, id));
+    if let Some(id) = case
+        && study.case(id).is_none()
+    {
+        bail!("no case `{id}` in the study");
+    }
+    if pipeline::study::clean(&root, case)
+        .with_context(|| format!("cannot clean {}", dir.display()))?
+    {
+        println!("removed {}", dir.display());
+    } else {
+        println!("nothing to clean: {} does not exist", dir.display());
+    }
+    Ok(())
+}
+
+/// `run --executor slurm` of a study: its stores and cases as Slurm jobs.
+fn submit(
+    study: &Study,
+    file: &Path,
+    work: &WorkDirArg,
+    aero: &AeroArg,
+    (allow_large, wait, quiet): (bool, bool, bool),
+) -> Result<()> {
+    super::slurm_cmd::pin_cores(&study.base);
+    let s = prepare(study, file, work, aero, Some(allow_large))?;
+    let slurm = super::slurm_cmd::slurm_spec(&study.base);
+    let units = pipeline::executor::slurm::units::study(&s, &slurm)?;
+    let ctx = super::slurm_cmd::context(&study.base, file, &s.root, aero, allow_large)?;
+    super::slurm_cmd::submit(&ctx, &units, s.cases.len(), wait, quiet)
+}
+
+/// The status text with the recorded Slurm jobs: beside each stage of one case (a shared
+/// stage's job is its store's), or beside each case's line.
+fn status(s: &StudyRun, case: Option<&str>) -> Result<String> {
+    let text = s.status_text(case)?;
+    let rel = |p: &Path| p.strip_prefix(&s.root).unwrap_or(p).to_path_buf();
+    if let Some(id) = case {
+        let c = s.selected(Some(id))?[0];
+        let dir_of = |stage: &str| rel(s.unit_dir(s.owner(c, stage)));
+        return super::slurm_cmd::annotate(&text, &s.root, &dir_of);
+    }
+    let Some((jobs, states)) = pipeline::executor::slurm::recorded_states(&s.root)? else {
+        return Ok(text);
+    };
+    let mut out = String::new();
+    for (line, c) in text.lines().zip(&s.cases) {
+        let dir = rel(c.pipeline.work());
+        out.push_str(&format!(
+            "{line}{}\n",
+            pipeline::executor::slurm::jobs_in(&dir, &jobs, &states)
+        ));
+    }
+    Ok(out)
 }
 
 /// Resolve every case (with the checks of a run when `allow_large` is given, else as
@@ -149,6 +210,9 @@ fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool, json: bool) -> Result<()>
     let statuses = s
         .run(opts, progress)
         .with_context(|| format!("study `{}` failed", s.name))?;
+    if !opts.only.is_empty() {
+        return Ok(());
+    }
     let keys: Vec<Vec<KeyNumbers>> = s
         .cases
         .iter()

@@ -48,6 +48,11 @@ pub enum PlanError {
     /// The engine failed.
     #[error(transparent)]
     Engine(#[from] EngineError),
+    /// Inside a Slurm job, the solver ranks do not fit the allocation.
+    #[error(
+        "cfd.parallel.np is {np}{how}, but this Slurm job has {ntasks} task(s) (SLURM_NTASKS): submit it with --ntasks={np} or set cfd.parallel.np to {ntasks}"
+    )]
+    Allocation { np: u32, ntasks: u32, how: String },
 }
 
 /// How a run was asked for.
@@ -63,6 +68,8 @@ pub struct Options {
     pub cancel: Option<CancelToken>,
     /// Run only this stage and the stages it depends on (a study's shared work).
     pub until: Option<String>,
+    /// Run only these stages (`--only`): the stages they depend on must be done already.
+    pub only: Vec<String>,
 }
 
 /// A pipeline ready to run: its setup, work directory, OpenFOAM installation and case.
@@ -142,8 +149,14 @@ impl Pipeline {
         if let Some(last) = &opts.until {
             refs = with_ancestors(refs, last);
         }
+        if !opts.only.is_empty() && opts.only.iter().all(|o| refs.iter().any(|s| s.name() == o)) {
+            refs = opts.only.iter().fold(Vec::new(), |acc, o| {
+                union(acc, with_ancestors(refs.clone(), o))
+            });
+        }
         let mut engine = Engine::new(refs, &self.work, self.versions())?;
         engine.catch_signals = opts.catch_signals;
+        engine.only = opts.only.clone();
         engine.supervision.progress = if opts.progress {
             ProgressHub::auto()
         } else {
@@ -179,13 +192,62 @@ impl Pipeline {
             // The ranks chosen without `cfd.parallel`, said once.
             let _ = writeln!(out, "cfd: {}", r.reason);
         }
+        self.check_allocation(opts)?;
         self.with_engine(opts, |e| e.run(&opts.force, out))
+    }
+
+    /// Inside a Slurm job (`SLURM_NTASKS` set): the solver stages this run would run need
+    /// their ranks to match the allocation (an explicit `cfd.parallel.np` exactly; ranks chosen
+    /// by the program at most the tasks).
+    fn check_allocation(&self, opts: &Options) -> Result<(), PlanError> {
+        let (Some(cfd), Some(ntasks)) = (&self.setup.cfd, slurm_ntasks()) else {
+            return Ok(());
+        };
+        let np = cfd.execution.np.max(1);
+        let chosen = cfd.ranks.is_some();
+        if (chosen && np <= ntasks) || (!chosen && np == ntasks) {
+            return Ok(());
+        }
+        let plan = self.with_engine(opts, |e| e.plan(&opts.force))?;
+        let solver = plan.stages.iter().any(|s| {
+            s.runs()
+                && ["init", "morph", "settle"].contains(&s.name.as_str())
+                && (opts.only.is_empty() || opts.only.contains(&s.name))
+        });
+        if !solver || np == 1 {
+            return Ok(());
+        }
+        let how = if chosen {
+            " (chosen by the program)"
+        } else {
+            ""
+        };
+        Err(PlanError::Allocation {
+            np,
+            ntasks,
+            how: how.to_string(),
+        })
     }
 
     /// The status of every stage.
     pub fn status(&self) -> Result<StatusReport, PlanError> {
         self.with_engine(&Options::default(), |e| e.status())
     }
+}
+
+/// `SLURM_NTASKS` of the Slurm job this process runs in, if any.
+fn slurm_ntasks() -> Option<u32> {
+    std::env::var("SLURM_NTASKS").ok()?.trim().parse().ok()
+}
+
+/// The stages of `a` and those of `b` not in `a`, in `b`'s order after `a`'s.
+fn union<'s>(mut a: Vec<&'s dyn Stage>, b: Vec<&'s dyn Stage>) -> Vec<&'s dyn Stage> {
+    for s in b {
+        if !a.iter().any(|x| x.name() == s.name()) {
+            a.push(s);
+        }
+    }
+    a
 }
 
 /// `last` and every stage it depends on, directly or not (the order kept).
