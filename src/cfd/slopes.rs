@@ -373,11 +373,7 @@ mod tests {
     use super::*;
 
     fn sched() -> MorphSchedule {
-        MorphSchedule {
-            span0: 1.5,
-            span1: 2.0,
-            duration: 0.8,
-        }
+        MorphSchedule::constant(1.5, 2.0, 0.8)
     }
 
     #[test]

@@ -9,6 +9,7 @@ use super::check::{Checks, limits, num};
 use crate::cfd::foam::MeshParams;
 use crate::cfd::foam::case::stretch_problem;
 use crate::cfd::geometry::{GeometryError, Naca4};
+use crate::physics::morph::MorphProfile;
 
 /// The CFD study: the OpenFOAM wing, the morph, the flow, the mesh, the solver settings,
 /// and how the force histories become lift-curve slopes.
@@ -98,8 +99,12 @@ pub struct CfdWingSpec {
 pub struct CfdMorphSpec {
     /// Semi-span at the end of the morph S1, m.
     pub final_semi_span: f64,
-    /// Morph duration, s (tip at constant speed).
+    /// Morph duration, s.
     pub duration: f64,
+    /// How the span goes from S0 to S1: `constant` (default; the tip at constant speed, the
+    /// paper's morph), `cosine` or `minimum_jerk` (zero tip speed at both ends).
+    #[serde(default, skip_serializing_if = "MorphProfile::is_constant")]
+    pub profile: MorphProfile,
     /// Time simulated after the morph with the mesh held: a number of seconds (run to the
     /// end), or `{max: s, until: {lift_change, over}}` (end when the lift has settled).
     pub settle: SettleSpec,

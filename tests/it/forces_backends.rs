@@ -12,11 +12,7 @@ use pipeline::physics::morph::{MorphSchedule, Phase};
 
 fn paper() -> MorphSchedule {
     // Paper section 5: semi-span 1.5 → 2.0 m in 0.8 s.
-    MorphSchedule {
-        span0: 1.5,
-        span1: 2.0,
-        duration: 0.8,
-    }
+    MorphSchedule::constant(1.5, 2.0, 0.8)
 }
 
 fn slope_cfg(alpha_deg: f64) -> SlopeConfig {

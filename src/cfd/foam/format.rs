@@ -150,6 +150,41 @@ pub fn nonuniform_vectors(vs: &[[f64; 3]], field: &str) -> Result<Fv, FormatErro
     )))
 }
 
+/// A Function1 `table` of vectors in time: `table\n(\n(t (x y z))\n...\n)`, times strictly
+/// increasing (OpenFOAM's table interpolates linearly between rows and clamps outside).
+pub fn vector_table(rows: &[(f64, [f64; 3])], field: &str) -> Result<Fv, FormatError> {
+    if rows.is_empty() {
+        return Err(FormatError::Empty {
+            field: field.into(),
+            kind: "table",
+            expected: "at least one (time value) row",
+        });
+    }
+    let mut s = String::with_capacity(rows.len() * 48 + 16);
+    s.push_str("table\n(\n");
+    let mut last = f64::NEG_INFINITY;
+    for (i, (t, v)) in rows.iter().enumerate() {
+        let at = format!("{field}[{i}]");
+        let time = number(*t, &format!("{at}.time"))?;
+        let rounded: f64 = time.0.parse().unwrap_or(*t);
+        if rounded <= last {
+            return Err(FormatError::OutOfRange {
+                field: format!("{at}.time"),
+                value: *t,
+                expected: format!("a time after the previous row's {}", real_text(last)),
+            });
+        }
+        last = rounded;
+        s.push('(');
+        s.push_str(&time.0);
+        s.push(' ');
+        push_vector(&mut s, *v, &at)?;
+        s.push_str(")\n");
+    }
+    s.push(')');
+    Ok(Fv(s))
+}
+
 fn push_vector(s: &mut String, v: [f64; 3], field: &str) -> Result<(), FormatError> {
     s.push('(');
     for (i, c) in v.iter().enumerate() {

@@ -564,11 +564,7 @@ mod tests {
         assert_eq!(m.patch("a").unwrap().kind, "wall");
         let e = m.patch("wing").unwrap_err().to_string();
         assert!(e.contains("\"wing\"") && e.contains("a b"), "{e}");
-        let morph = MorphSchedule {
-            span0: 1.0,
-            span1: 1.5,
-            duration: 1.0,
-        };
+        let morph = MorphSchedule::constant(1.0, 1.5, 1.0);
         let v = wing_point_velocities(&m, "a", "b", &morph).unwrap();
         // Points 1 and 2 are shared with b (the rigid part) and get the full speed.
         assert_eq!(

@@ -58,6 +58,10 @@ pub const TEMPLATES: &[(&str, &str)] = &[
     ),
     ("U", include_str!("../../../templates/U")),
     ("p", include_str!("../../../templates/p")),
+    (
+        "pointMotionU_profile",
+        include_str!("../../../templates/pointMotionU_profile"),
+    ),
     ("nut", include_str!("../../../templates/nut")),
     ("nuTilda", include_str!("../../../templates/nuTilda")),
     (

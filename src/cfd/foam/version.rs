@@ -71,6 +71,36 @@ pub struct Names {
     pub mover_subdict: bool,
     /// Who ends a settle on its criterion ([`SettleStopper::of`]).
     pub settle_stopper: SettleStopper,
+    /// How the wing follows a smooth morph profile, if this version is known to
+    /// ([`SmoothMorph::of`]).
+    pub smooth_morph: SmoothMorph,
+}
+
+/// How a smooth morph profile (cosine, minimum jerk) reaches the wing points: a time-varying,
+/// non-uniform point velocity v_y = y·h(t), h = Ṡ/S.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SmoothMorph {
+    /// `uniformFixedValue` point conditions: on the wing a PatchFunction1 `uniformValue`
+    /// whose time `table` is h(t) times ŷ, scaled per point by `scale2 polynomial` = y
+    /// (coordinateScaling, with an identity `coordinateSystem`: without one v1912 dies with a
+    /// segmentation fault in the constructor); on the tip a `table` of the tip speed. Verified
+    /// on ESI v1912 against the moved points (docs/design/openfoam.md); later ESI releases read
+    /// the same keywords (coordinateScaling's `scale1..3`, `coordinateSystem`).
+    PatchFunction1Scaling,
+    /// Not known: the Foundation's uniformFixedValue point condition takes a Function1 (no
+    /// per-point scaling), and ESI releases before v1912 were not checked.
+    Unknown,
+}
+
+impl SmoothMorph {
+    /// The mechanism of a version: PatchFunction1 scaling on ESI from v1912, none otherwise.
+    pub fn of(version: &FoamVersion) -> Self {
+        match version.fork {
+            Fork::Esi if version.number >= 1912 => SmoothMorph::PatchFunction1Scaling,
+            _ => SmoothMorph::Unknown,
+        }
+    }
 }
 
 /// Who ends a settle when its criterion holds.
@@ -176,6 +206,7 @@ impl FoamVersion {
             steady_algorithm: if foam_run { "PIMPLE" } else { "SIMPLE" },
             mover_subdict: physical,
             settle_stopper: SettleStopper::of(self),
+            smooth_morph: SmoothMorph::of(self),
         }
     }
 

@@ -11,7 +11,7 @@ use crate::cfd::forces::stub::StubConfig;
 use crate::cfd::geometry::WingGeometry;
 use crate::cfd::settle::SettleCriterion;
 use crate::cfd::slopes::{EvalTimes, SlopeConfig};
-use crate::physics::morph::MorphSchedule;
+use crate::physics::morph::{MorphProfile, MorphSchedule};
 use crate::pipeline::model::THIN_AIRFOIL_SLOPE;
 use crate::spec::{AeroBackend, CfdSpec, MeshPreset};
 
@@ -75,6 +75,9 @@ pub struct MorphInputs {
     /// End the settle earlier when the lift has settled (absent: run `settle` seconds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub until: Option<SettleCriterion>,
+    /// How the span goes from S0 to S1 (absent: constant tip speed).
+    #[serde(default, skip_serializing_if = "MorphProfile::is_constant")]
+    pub profile: MorphProfile,
 }
 
 /// `cfd.flow` resolved.
@@ -249,6 +252,7 @@ impl CfdInputs {
                 final_semi_span: cfd.morph.final_semi_span,
                 duration: cfd.morph.duration,
                 settle: cfd.morph.settle.max,
+                profile: cfd.morph.profile,
                 until: cfd.morph.settle.until.map(|u| SettleCriterion {
                     lift_change: u.lift_change,
                     over: u.over,
@@ -307,6 +311,7 @@ impl CfdInputs {
             morph_time: self.morph.duration,
             settle_time: self.morph.settle,
             settle_until: self.morph.until,
+            morph_profile: self.morph.profile,
             speed: self.flow.speed,
             density: self.flow.density,
             nu: self.flow.viscosity,
@@ -362,6 +367,7 @@ impl CfdInputs {
             span0: self.wing.semi_span,
             span1: self.morph.final_semi_span,
             duration: self.morph.duration,
+            profile: self.morph.profile,
         }
     }
 }

@@ -14,6 +14,7 @@ use crate::cfd::foam::{FoamCommand, Stage as FoamStage};
 use crate::cfd::settle::SettleCriterion;
 use crate::engine::runner::Job;
 use crate::engine::{Outputs, Stage, StageContext, StageError};
+use crate::physics::morph::MorphProfile;
 use crate::pipeline::setup::cfd::{Execution, FlowInputs, SolverInputs};
 use crate::results::SettleOutcome;
 
@@ -59,6 +60,9 @@ struct InitSolver {
 struct MorphSpan {
     final_semi_span: f64,
     duration: f64,
+    /// Left out when constant, so a spec without a profile keeps its fingerprint.
+    #[serde(skip_serializing_if = "MorphProfile::is_constant")]
+    profile: MorphProfile,
 }
 
 #[derive(Serialize)]
@@ -147,6 +151,7 @@ impl Stage for Solve<'_> {
                 morph: MorphSpan {
                     final_semi_span: i.morph.final_semi_span,
                     duration: i.morph.duration,
+                    profile: i.morph.profile,
                 },
                 flow: &i.flow,
                 solver: &i.solver,
@@ -169,6 +174,15 @@ impl Stage for Solve<'_> {
         inputs_under("cfd", &inputs)
     }
     fn templates(&self) -> Vec<(String, String)> {
+        let smooth = self
+            .env
+            .cfd()
+            .is_ok_and(|c| !c.inputs.morph.profile.is_constant());
+        if self.stage == FoamStage::Morph && smooth {
+            let mut names = self.templates_of().to_vec();
+            names.push("pointMotionU_profile");
+            return templates(&names);
+        }
         templates(self.templates_of())
     }
     fn run(&self, ctx: &StageContext) -> Result<Outputs, StageError> {

@@ -94,6 +94,17 @@ impl Case {
                 message: "this OpenFOAM has no runTimeControl function object (ESI v1912 or later has it), and the program's own stop on the criterion is not built yet: give `cfd.morph.settle` as seconds".into(),
             });
         }
+        if !params.morph_profile.is_constant()
+            && names.smooth_morph != super::version::SmoothMorph::PatchFunction1Scaling
+        {
+            return Err(CaseError::Invalid {
+                field: "cfd.morph.profile",
+                message: format!(
+                    "`{}` needs a time-varying, per-point wing velocity, which the program builds only for OpenFOAM.com (ESI) v1912 or later (uniformFixedValue with a scaled PatchFunction1): use `constant` on this OpenFOAM",
+                    params.morph_profile.name()
+                ),
+            });
+        }
         let domain = domain(&params)?;
         Ok(Self {
             params,

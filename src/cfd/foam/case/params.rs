@@ -8,7 +8,7 @@ use super::CaseError;
 use crate::cfd::foam::format as f;
 use crate::cfd::geometry::WingGeometry;
 use crate::cfd::settle::SettleCriterion;
-use crate::physics::morph::MorphSchedule;
+use crate::physics::morph::{MorphProfile, MorphSchedule};
 
 /// Mesh resolution and domain.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,6 +56,9 @@ pub struct CaseParams {
     /// End the settle earlier when the lift has settled (none: run `settle_time`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle_until: Option<SettleCriterion>,
+    /// How the span goes from S0 to S1 (default: constant tip speed).
+    #[serde(default, skip_serializing_if = "MorphProfile::is_constant")]
+    pub morph_profile: MorphProfile,
     /// Free-stream speed along +x, m/s.
     pub speed: f64,
     /// Air density, kg/m³.
@@ -127,6 +130,7 @@ impl CaseParams {
             morph_time: 0.8,
             settle_time: 2.2,
             settle_until: None,
+            morph_profile: MorphProfile::Constant,
             speed: 20.0,
             density: 1.225,
             nu: 1.5e-5,
@@ -160,6 +164,7 @@ impl CaseParams {
             span0: self.geometry.span,
             span1: self.span_end,
             duration: self.morph_time,
+            profile: self.morph_profile,
         }
     }
 

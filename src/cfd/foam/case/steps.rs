@@ -8,7 +8,7 @@ use super::error::io;
 use super::layout::{STEADY_FIELDS, processor_dirs};
 use super::resume::latest_complete_time;
 use super::{Case, CaseError, Stage};
-use crate::cfd::foam::times::time_dir_at;
+use crate::cfd::foam::times::{time_dir_at, time_dirs};
 
 /// A file-system step before a stage's commands.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -19,7 +19,11 @@ pub enum FileStep {
     CopyMesh,
     /// Copy the fields of the latest complete steady time to `unsteady/0` (no `uniform/`).
     CopyLatestSteadyFields,
-    /// Compute and write `unsteady/0/pointMotionU` from the meshed polyMesh.
+    /// Compute and write `unsteady/0/pointMotionU` from the meshed polyMesh. For a smooth
+    /// profile also rewrite the pointMotionU of every later time (case root and processor
+    /// directories): v1912 writes its uniformFixedValue wing entry back in a form it cannot
+    /// read (`compound has already been transferred from token`), so a resumed morph
+    /// starts from the program's own file, which holds no per-time values.
     WritePointMotionU,
     /// Delete `unsteady/<t_morph>/meshPhi`. With it, v1912's pimpleFoam on a
     /// `staticFvMesh` restarting from the morph end aborts in its first PIMPLE iteration
@@ -72,6 +76,9 @@ impl Case {
                 let text = self.point_motion(&l.unsteady.join("constant/polyMesh"))?;
                 let dst = l.unsteady.join("0/pointMotionU");
                 crate::atomic::write_str(&dst, &text).map_err(io(&dst))?;
+                if !self.params.morph_profile.is_constant() {
+                    self.rewrite_restart_point_motion(&text)?;
+                }
                 self.archive(Stage::Morph, &dst, text.as_bytes())
             }
             FileStep::RemoveMorphEndMeshPhi => self.remove_morph_end_mesh_phi(),
@@ -116,6 +123,23 @@ impl Case {
             let bytes = std::fs::read(&src).map_err(io(&src))?;
             let dst = l.unsteady.join("0").join(field);
             crate::atomic::write(&dst, &drop_location(&bytes)).map_err(io(&dst))?;
+        }
+        Ok(())
+    }
+
+    /// `<t>/pointMotionU` := `text` for every time t > 0 that has one, in the case root and
+    /// in every processor directory.
+    fn rewrite_restart_point_motion(&self, text: &str) -> Result<(), CaseError> {
+        let u = &self.layout.unsteady;
+        let mut roots = vec![u.clone()];
+        roots.extend(processor_dirs(u)?);
+        for root in roots {
+            for (t, name) in time_dirs(&root).map_err(io(&root))? {
+                let file = root.join(name).join("pointMotionU");
+                if t > 0.0 && file.is_file() {
+                    crate::atomic::write_str(&file, text).map_err(io(&file))?;
+                }
+            }
         }
         Ok(())
     }

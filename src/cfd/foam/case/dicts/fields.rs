@@ -36,8 +36,12 @@ impl Case {
         Ok(out)
     }
 
-    /// 0/pointMotionU for the mesh in `poly_mesh_dir`.
+    /// 0/pointMotionU for the mesh in `poly_mesh_dir` (a smooth profile needs no mesh:
+    /// [`Case::point_motion_profile`]).
     pub fn point_motion(&self, poly_mesh_dir: &Path) -> Result<String, CaseError> {
+        if !self.params.morph_profile.is_constant() {
+            return self.point_motion_profile();
+        }
         let mesh = PolyMesh::read(poly_mesh_dir)?;
         let v = wing_point_velocities(&mesh, WING, TIP, &self.params.schedule())?;
         self.point_motion_from(&v)
@@ -59,5 +63,38 @@ impl Case {
             wing_values: f::nonuniform_vectors(wing, "pointMotionU.wing")?,
         };
         Ok(render("pointMotionU", &ctx)?)
+    }
+
+    /// pointMotionU of a smooth profile: time tables of the tip speed and of the wing's
+    /// stretch rate ([`MorphSchedule::step_rates`](crate::physics::morph::MorphSchedule::step_rates)),
+    /// each a plateau over t_{n+1} ± Δt/4 and 0 from T + Δt/2.
+    pub fn point_motion_profile(&self) -> Result<String, CaseError> {
+        #[derive(Serialize)]
+        struct Ctx {
+            tip: Fv,
+            wing: Fv,
+            tip_table: Fv,
+            wing_table: Fv,
+        }
+        let p = &self.params;
+        let dt = p.delta_t;
+        let rates = p.schedule().step_rates(dt);
+        let table = |rate: fn(&crate::physics::morph::StepRate) -> f64| {
+            let mut rows = vec![(0.0, [0.0; 3])];
+            for r in &rates {
+                let v = [0.0, rate(r), 0.0];
+                rows.push((r.end - 0.25 * dt, v));
+                rows.push((r.end + 0.25 * dt, v));
+            }
+            rows.push((p.morph_time + 0.5 * dt, [0.0; 3]));
+            rows
+        };
+        let ctx = Ctx {
+            tip: f::patch_name(TIP, "cfd.patches.tip")?,
+            wing: f::patch_name(WING, "cfd.patches.wing")?,
+            tip_table: f::vector_table(&table(|r| r.tip_speed), "pointMotionU.tip")?,
+            wing_table: f::vector_table(&table(|r| r.stretch_rate), "pointMotionU.wing")?,
+        };
+        Ok(render("pointMotionU_profile", &ctx)?)
     }
 }

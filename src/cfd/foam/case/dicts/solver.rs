@@ -99,7 +99,13 @@ impl Case {
                 },
                 "cfd.solver.binary",
             )?,
-            write_precision: f::count(10),
+            // A smooth profile moves each point from its place at the last step: a restart
+            // must read the points back exactly (17 digits round-trip a double).
+            write_precision: f::count(if !steady && !p.morph_profile.is_constant() {
+                17
+            } else {
+                10
+            }),
             time_precision: f::count(10),
             log: f::switch(p.log_forces),
             patches: f::patch_list(&[WING, TIP], "cfd.patches")?,
