@@ -404,3 +404,89 @@ fn smoke_case_parallel() {
     assert!(morph_end.join("polyMesh/points").exists());
     assert!(!morph_end.join("meshPhi").exists());
 }
+
+/// A smooth profile on the smoke mesh (cosine, 20 steps) with a restart half-way: the morph
+/// moves the tip by S1 − S0 to 1e-9 relative, every wing point not on the tip lies on
+/// y = y0·S(t)/S0 at the half-way write and at the end (to 1e-9 of the tip travel), and a morph
+/// restarted from the half-way time (its `pointMotionU` rewritten by the resume) ends on the same
+/// points. `cargo test --release --test it foam_openfoam::smooth_profile -- --nocapture`.
+#[test]
+fn smooth_profile_moves_every_point_to_its_place() {
+    let Some(inst) = installation() else { return };
+    let work = tempfile::tempdir().unwrap();
+    let mut params = CaseParams::smoke();
+    params.morph_profile = pipeline::physics::morph::MorphProfile::Cosine;
+    let case = Case::new(params.clone(), inst.version.names(), work.path()).unwrap();
+    for stage in [Stage::Mesh, Stage::Init, Stage::Morph] {
+        case.prepare(stage).unwrap();
+        for c in case.commands(stage) {
+            run(&inst, &c);
+        }
+    }
+    let u = &case.layout.unsteady;
+    let mesh = PolyMesh::read(&u.join("constant/polyMesh")).unwrap();
+    let schedule = params.schedule();
+    let half = params.morph_time / 2.0;
+    let end = format_time(params.morph_time);
+    check_stretch(&mesh, &u.join(format_time(half)), schedule.span(half));
+    let uninterrupted = check_stretch(&mesh, &u.join(&end), params.span_end);
+
+    // Resume from the half-way time: what the pipeline does after a kill there.
+    std::fs::remove_dir_all(u.join(&end)).unwrap();
+    case.prepare(Stage::Morph).unwrap();
+    for c in case.resume_commands(Stage::Morph).unwrap() {
+        run(&inst, &c);
+    }
+    let resumed = check_stretch(&mesh, &u.join(&end), params.span_end);
+    let worst = uninterrupted
+        .iter()
+        .zip(&resumed)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12, "resumed wing points differ by {worst} m");
+}
+
+/// The time directory name of `t` (timeFormat general, 10 digits).
+fn format_time(t: f64) -> String {
+    format!("{}", (t * 1e10).round() / 1e10)
+}
+
+/// The points of `dir/polyMesh` against the stretch to semi-span `span`: the tip moved by
+/// span − S0 (1e-9 relative), each wing point off the tip to y0·span/S0 (1e-9 of the travel),
+/// x and z unchanged. Returns the wing points' y.
+fn check_stretch(mesh: &PolyMesh, dir: &Path, span: f64) -> Vec<f64> {
+    let moved = pipeline::cfd::foam::polymesh::read_points(&dir.join("polyMesh/points"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let s0 = 1.5;
+    let travel = span - s0;
+    let tip: std::collections::HashSet<usize> =
+        mesh.patch_points("tip").unwrap().into_iter().collect();
+    for &l in &tip {
+        let dy = moved[l][1] - mesh.points[l][1];
+        assert!(
+            (dy - travel).abs() <= 1e-9 * travel,
+            "{}: tip point {l} moved {dy} m, expected {travel}",
+            dir.display()
+        );
+    }
+    let mut ys = Vec::new();
+    let mut worst: f64 = 0.0;
+    for l in mesh.patch_points("wing").unwrap() {
+        let (p0, p) = (mesh.points[l], moved[l]);
+        assert!((p[0] - p0[0]).abs() < 1e-12 && (p[2] - p0[2]).abs() < 1e-12);
+        if !tip.contains(&l) {
+            worst = worst.max((p[1] - p0[1] * span / s0).abs());
+        }
+        ys.push(p[1]);
+    }
+    assert!(
+        worst <= 1e-9 * travel,
+        "{}: a wing point is {worst} m off y0·S/S0",
+        dir.display()
+    );
+    eprintln!(
+        "{}: tip travel {travel} m, wing points within {worst:e} m of y0·S/S0",
+        dir.display()
+    );
+    ys
+}

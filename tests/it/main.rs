@@ -13,6 +13,7 @@ mod forces_fixtures;
 mod forces_fuzz;
 mod forces_hostile;
 mod physics_modes;
+mod physics_morph_profiles;
 mod physics_tracking;
 mod physics_validation;
 mod plot_check;

@@ -444,3 +444,61 @@ fn smoke_study_meshes_and_initialises_once_with_openfoam() {
     let status = col(&h, "status");
     assert!(rows.iter().all(|r| r[status] == "done"), "{rows:?}");
 }
+
+/// The stub study over the morph profiles (0.8 s, α = 4°): each case's flutter states sit on
+/// its own S(t) (constant: S0 + V·t; minimum jerk: S0 + (S1 − S0)(10τ³ − 15τ⁴ + 6τ⁵); cosine:
+/// S0 + (S1 − S0)(1 − cos πτ)/2), the smooth profiles trail the constant one early in the
+/// morph and meet it at the end, and the settled flutter speed (same final wing) is the same.
+#[test]
+fn stub_study_over_the_morph_profiles_follows_each_profile() {
+    let d = scratch("study_profiles");
+    let text = std::fs::read_to_string(shipped("study_stub")).unwrap();
+    let text = text
+        .replace(
+            "slope_from_alpha_pairs: true",
+            "slope_from_alpha_pairs: false",
+        )
+        .replace(
+            "    cfd.morph.duration: [0.4, 0.8]   # s\n    cfd.wing.alpha_deg: [2.0, 4.0]   # degrees\n",
+            "    cfd.morph.profile: [constant, minimum_jerk, cosine]\n",
+        );
+    assert!(text.contains("cfd.morph.profile"));
+    let spec = d.path().join("profiles.yaml");
+    std::fs::write(&spec, text).unwrap();
+    let work = d.path().join("w");
+    run_ok(&spec, &work, &["--jobs", "2"]);
+    let (h, rows) = csv(&work.join("results/study.csv"));
+    let (case, t, span, vf) = (
+        col(&h, "case"),
+        col(&h, "time_s"),
+        col(&h, "span_m"),
+        col(&h, "flutter_speed_m_s"),
+    );
+    let phi = |id: &str, tau: f64| -> f64 {
+        let x = tau.clamp(0.0, 1.0);
+        match id {
+            "profile-constant" => x,
+            "profile-minimum_jerk" => 10.0 * x.powi(3) - 15.0 * x.powi(4) + 6.0 * x.powi(5),
+            "profile-cosine" => (1.0 - (std::f64::consts::PI * x).cos()) / 2.0,
+            other => panic!("unexpected case {other}"),
+        }
+    };
+    let mut settled = Vec::new();
+    for id in ["profile-constant", "profile-minimum_jerk", "profile-cosine"] {
+        let mine: Vec<&Vec<String>> = rows.iter().filter(|r| r[case] == id).collect();
+        assert!(mine.len() > 10, "{id}: {} rows", mine.len());
+        for r in &mine {
+            let time: f64 = r[t].parse().unwrap();
+            let s: f64 = r[span].parse().unwrap();
+            let want = 1.5 + 0.5 * phi(id, time / 0.8);
+            assert!(
+                (s - want).abs() < 1e-6,
+                "{id} t={time}: span {s} m, S(t) = {want}"
+            );
+        }
+        settled.push(mine.last().unwrap()[vf].parse::<f64>().unwrap());
+    }
+    for v in &settled[1..] {
+        assert!((v - settled[0]).abs() <= 1e-3 * settled[0], "{settled:?}");
+    }
+}
