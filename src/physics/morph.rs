@@ -32,6 +32,15 @@ impl MorphProfile {
         *self == MorphProfile::Constant
     }
 
+    /// The law S(t) of the profile, as text (τ = t/T).
+    pub fn formula(self) -> &'static str {
+        match self {
+            MorphProfile::Constant => "S(t) = S0 + (S1 − S0)·τ",
+            MorphProfile::Cosine => "S(t) = S0 + (S1 − S0)·(1 − cos πτ)/2",
+            MorphProfile::MinimumJerk => "S(t) = S0 + (S1 − S0)·(10τ³ − 15τ⁴ + 6τ⁵)",
+        }
+    }
+
     /// The profile's name, as the spec spells it.
     pub fn name(self) -> &'static str {
         match self {

@@ -75,6 +75,17 @@ impl<'a> Report<'a> {
         {
             lines.push(("settle".into(), s.describe()));
         }
+        if let Some(p) = setup
+            .cfd
+            .as_ref()
+            .map(|c| c.inputs.morph.profile)
+            .filter(|p| !p.is_constant())
+        {
+            lines.push((
+                "morph profile".into(),
+                format!("{}: {}", p.name(), p.formula()),
+            ));
+        }
         use crate::report::figures::{DampingAxis, FrequencyUnit};
         use crate::spec::{DampingChoice, FrequencyChoice};
         RunInfo {
@@ -88,6 +99,12 @@ impl<'a> Report<'a> {
                 FrequencyChoice::RadS => FrequencyUnit::RadPerS,
             },
             slope_source,
+            morph_profile: setup
+                .cfd
+                .as_ref()
+                .map(|c| c.inputs.morph.profile)
+                .filter(|p| !p.is_constant())
+                .map(|p| p.name()),
             mode_names: mode_names(setup),
             provenance: lines,
             units,

@@ -191,8 +191,9 @@ pub fn write(
     flutter: &[FlutterTimeRow],
     states: (&[SummaryRow], &[VgRow]),
 ) -> Result<PathBuf, ReportError> {
-    let lift = figures::render_to(&lift_figure(run.name, forces), dir, "lift")?;
-    let fvt = flutter_time_figure(run.name, &run.slope_source, morph_end_s, flutter);
+    let titled = format!("{}{}", run.name, run.morph_suffix());
+    let lift = figures::render_to(&lift_figure(&titled, forces), dir, "lift")?;
+    let fvt = flutter_time_figure(&titled, &run.slope_source, morph_end_s, flutter);
     let fvt = figures::render_to(&fvt, dir, "flutter_vs_time")?;
     let mut figures = vec![
         ReportFigure::from_rendered(

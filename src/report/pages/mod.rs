@@ -38,6 +38,9 @@ pub struct RunInfo<'a> {
     /// Warnings about the validity of the results (from `summary.json`), shown under the
     /// title.
     pub warnings: Vec<String>,
+    /// A smooth morph profile (`cfd.morph.profile`), named in the titles of Figs 6 and 7
+    /// (none: the paper's constant tip speed).
+    pub morph_profile: Option<&'static str>,
 }
 
 impl<'a> RunInfo<'a> {
@@ -53,7 +56,14 @@ impl<'a> RunInfo<'a> {
             mode_names: Vec::new(),
             slope_source: "CFD".into(),
             warnings: Vec::new(),
+            morph_profile: None,
         }
+    }
+
+    /// " (<profile> morph)" after a CFD figure's title for a smooth profile, else nothing.
+    pub fn morph_suffix(&self) -> String {
+        self.morph_profile
+            .map_or_else(String::new, |p| format!(" ({p} morph)"))
     }
 
     /// The notes under the page title.
