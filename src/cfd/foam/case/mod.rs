@@ -134,6 +134,36 @@ pub(crate) mod tests {
         assert!(e.to_string().starts_with("cfd.morph.settle.until: "), "{e}");
     }
 
+    #[test]
+    fn a_smooth_profile_needs_a_version_that_can_move_the_wing_with_it() {
+        let mut p = CaseParams::smoke();
+        p.morph_profile = crate::physics::morph::MorphProfile::MinimumJerk;
+        assert!(case(p.clone()).is_ok());
+        for v in ["11", "v1812"] {
+            let names = FoamVersion::parse(v).unwrap().names();
+            let e = Case::new(p.clone(), names, Path::new("runs/x")).unwrap_err();
+            assert!(e.to_string().starts_with("cfd.morph.profile: "), "{v}: {e}");
+        }
+        // The constant profile needs nothing of the version.
+        let names = FoamVersion::parse("11").unwrap().names();
+        assert!(Case::new(CaseParams::smoke(), names, Path::new("runs/x")).is_ok());
+    }
+
+    #[test]
+    fn a_smooth_profile_writes_velocity_tables_that_stop_at_the_morph_end() {
+        let mut p = CaseParams::smoke();
+        p.morph_profile = crate::physics::morph::MorphProfile::Cosine;
+        let c = case(p.clone()).unwrap();
+        let text = c.point_motion(Path::new("no/mesh/needed")).unwrap();
+        assert!(text.contains("scale2          polynomial (((0 1 0) (1 1 1)));"));
+        assert!(!text.contains("nonuniform"));
+        // Two plateau rows per step, a leading 0 and a trailing 0 at T + Δt/2, per patch.
+        let rows = text.lines().filter(|l| l.starts_with('(') && l.contains(" (0 ")).count();
+        let steps = (p.morph_time / p.delta_t).round() as usize;
+        assert_eq!(rows, 2 * (2 * steps + 2), "{text}");
+        assert!(text.contains("(0.0205 (0 0 0))"), "{text}");
+    }
+
     /// A v1912 case in `runs/x` (nothing is written).
     pub(crate) fn case(p: CaseParams) -> Result<Case, CaseError> {
         let names = FoamVersion::parse("v1912").unwrap().names();
