@@ -3,9 +3,11 @@
 # minimum-jerk profile (S(t) = S0 + (S1 - S0)(10 tau^3 - 15 tau^4 + 6 tau^5), zero tip speed
 # and acceleration at both ends). The mesh and the steady initialisation do not depend on the
 # morph, so all six cases share them; each settle ends when the lift has settled.
-# Wall time on a 2-core workstation (v1912, 2 ranks per case, one case at a time): about
-# 25 minutes (mesh + init about 1 min; morphs 0.18 s/step, 2 x (400 + 800 + 1600) steps; settles
-# about 0.5 min each).
+# Each case runs serial (cfd.parallel.np 1), two cases at a time on a 2-core workstation: no MPI
+# ranks compete for a core (on a loaded machine two 2-rank cases took 7.7 s per step instead of
+# 0.18). Estimated wall time on a quiet 2-core workstation (v1912): about 20 minutes (mesh + init
+# about 1 min; 2 x (400 + 800 + 1600) morph steps at about 0.34 s/step serial, two at a time;
+# settles about 1 min each).
 # The paper's section 5: a 0.6 m chord NACA 0012 wing extends its semi-span from 1.5 m to
 # 2.0 m in 0.8 s (tip rigid at constant speed, the rest of the wing stretching), then the flow
 # settles for 2.2 s with the mesh held. OpenFOAM: snappyHexMesh, simpleFoam (Spalart-Allmaras,
@@ -52,6 +54,7 @@ cfd:
   mesh: {preset: workstation}
   solver: {init_iterations: 200, time_step: 0.001, write_interval: 0.1}
   slopes: {window: 0.02, evaluate_every: 0.05}
+  parallel: {np: 1}
 study:
   vary:
     cfd.morph.duration: [0.4, 0.8, 1.6]            # s
