@@ -158,7 +158,10 @@ pub(crate) mod tests {
         assert!(text.contains("scale2          polynomial (((0 1 0) (1 1 1)));"));
         assert!(!text.contains("nonuniform"));
         // Two plateau rows per step, a leading 0 and a trailing 0 at T + Δt/2, per patch.
-        let rows = text.lines().filter(|l| l.starts_with('(') && l.contains(" (0 ")).count();
+        let rows = text
+            .lines()
+            .filter(|l| l.starts_with('(') && l.contains(" (0 "))
+            .count();
         let steps = (p.morph_time / p.delta_t).round() as usize;
         assert_eq!(rows, 2 * (2 * steps + 2), "{text}");
         assert!(text.contains("(0.0205 (0 0 0))"), "{text}");
