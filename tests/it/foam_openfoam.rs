@@ -490,3 +490,44 @@ fn check_stretch(mesh: &PolyMesh, dir: &Path, span: f64) -> Vec<f64> {
     );
     ys
 }
+
+/// The smooth profile on 2 MPI ranks, resumed half-way from the decomposed case (the resume
+/// rewrites each processor's `pointMotionU`): the reconstructed end has the tip and the wing
+/// points where the serial run puts them.
+/// `cargo test --release --test it foam_openfoam::smooth_profile_parallel -- --ignored --nocapture`.
+#[test]
+#[ignore = "needs 2 free cores; run explicitly"]
+fn smooth_profile_parallel_resumes_on_its_points() {
+    let Some(inst) = installation() else { return };
+    let work = tempfile::tempdir().unwrap();
+    let mut params = CaseParams::smoke();
+    params.morph_profile = pipeline::physics::morph::MorphProfile::MinimumJerk;
+    params.n_procs = 2;
+    let case = Case::new(params.clone(), inst.version.names(), work.path()).unwrap();
+    for stage in [Stage::Mesh, Stage::Init, Stage::Morph] {
+        case.prepare(stage).unwrap();
+        for c in case.commands(stage) {
+            run(&inst, &c);
+        }
+    }
+    let u = &case.layout.unsteady;
+    let mesh = PolyMesh::read(&u.join("constant/polyMesh")).unwrap();
+    let end = format_time(params.morph_time);
+    let uninterrupted = check_stretch(&mesh, &u.join(&end), params.span_end);
+    for dir in [u.join("processor0"), u.join("processor1"), u.clone()] {
+        std::fs::remove_dir_all(dir.join(&end)).unwrap();
+    }
+    case.prepare(Stage::Morph).unwrap();
+    let cmds = case.resume_commands(Stage::Morph).unwrap();
+    assert!(cmds.iter().all(|c| c.app != "decomposePar"), "{cmds:?}");
+    for c in cmds {
+        run(&inst, &c);
+    }
+    let resumed = check_stretch(&mesh, &u.join(&end), params.span_end);
+    let worst = uninterrupted
+        .iter()
+        .zip(&resumed)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12, "resumed wing points differ by {worst} m");
+}
