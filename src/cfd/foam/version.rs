@@ -74,6 +74,11 @@ pub struct Names {
     /// How the wing follows a smooth morph profile, if this version is known to
     /// ([`SmoothMorph::of`]).
     pub smooth_morph: SmoothMorph,
+    /// The steady controlDict carries the `yPlus` function object (`libfieldFunctionObjects`,
+    /// writing `postProcessing/yPlus/0/yPlus.dat` as `Time patch min max average` rows at
+    /// write time): ESI (verified on v1912). Off for the Foundation's releases, whose yPlus
+    /// output this program has not been checked against.
+    pub y_plus: bool,
 }
 
 /// How a smooth morph profile (cosine, minimum jerk) reaches the wing points: a time-varying,
@@ -207,6 +212,7 @@ impl FoamVersion {
             mover_subdict: physical,
             settle_stopper: SettleStopper::of(self),
             smooth_morph: SmoothMorph::of(self),
+            y_plus: esi,
         }
     }
 

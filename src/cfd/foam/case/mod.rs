@@ -48,7 +48,7 @@ pub use complete::field_complete;
 pub use domain::{Domain, domain};
 pub use error::CaseError;
 pub use layout::{Layout, MORPH_FIELDS, SETTLE_FIELDS, STEADY_FIELDS, processor_dirs};
-pub use params::{CaseParams, MeshParams, stretch_problem};
+pub use params::{CaseParams, MeshParams, REFINEMENT_RATIO, refinement_factor, stretch_problem};
 pub use resume::{latest_complete_time, remove_times_after, rewind_to_latest_complete};
 pub use settle_stop::SettleStop;
 pub use steps::FileStep;
@@ -79,7 +79,7 @@ pub struct Case {
 }
 
 /// Patch of the wing skin and root cap (the `wing` solid of the STL).
-const WING: &str = "wing";
+pub const WING: &str = "wing";
 /// Patch of the flat tip cap (the `tip` solid of the STL).
 const TIP: &str = "tip";
 /// The far-field patches of the background box.
