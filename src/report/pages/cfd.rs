@@ -215,8 +215,9 @@ fn history_figures(
     forces: &[ForceRow],
     flutter: &[FlutterTimeRow],
 ) -> Result<Vec<ReportFigure>, ReportError> {
-    let lift = figures::render_to(&lift_figure(run.name, forces), dir, "lift")?;
-    let fvt = flutter_time_figure(run.name, &run.slope_source, morph_end_s, flutter);
+    let titled = format!("{}{}", run.name, run.morph_suffix());
+    let lift = figures::render_to(&lift_figure(&titled, forces), dir, "lift")?;
+    let fvt = flutter_time_figure(&titled, &run.slope_source, morph_end_s, flutter);
     let fvt = figures::render_to(&fvt, dir, "flutter_vs_time")?;
     Ok(vec![
         ReportFigure::from_rendered(

@@ -90,6 +90,7 @@ impl Case {
     pub fn new(params: CaseParams, names: Names, work: &Path) -> Result<Self, CaseError> {
         params.validate()?;
         let stopper = stopper(params.settle_stopper, names.settle_stopper)?;
+        smooth_morph_supported(&params, &names)?;
         let domain = domain(&params)?;
         Ok(Self {
             params,
@@ -99,6 +100,23 @@ impl Case {
             stopper,
         })
     }
+}
+
+/// A smooth morph profile needs a version that can move the wing with it
+/// ([`SmoothMorph`](super::version::SmoothMorph)).
+fn smooth_morph_supported(params: &CaseParams, names: &Names) -> Result<(), CaseError> {
+    if params.morph_profile.is_constant()
+        || names.smooth_morph == super::version::SmoothMorph::PatchFunction1Scaling
+    {
+        return Ok(());
+    }
+    Err(CaseError::Invalid {
+        field: "cfd.morph.profile",
+        message: format!(
+            "`{}` needs a time-varying, per-point wing velocity, which the program builds only for OpenFOAM.com (ESI) v1912 or later (uniformFixedValue with a scaled PatchFunction1): use `constant` on this OpenFOAM",
+            params.morph_profile.name()
+        ),
+    })
 }
 
 /// Who ends the settle: `choice`, where the version (whose own stopper is `version`) allows.
@@ -144,6 +162,39 @@ pub(crate) mod tests {
             e.to_string().starts_with("cfd.solver.settle_stopper: "),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_smooth_profile_needs_a_version_that_can_move_the_wing_with_it() {
+        let mut p = CaseParams::smoke();
+        p.morph_profile = crate::physics::morph::MorphProfile::MinimumJerk;
+        assert!(case(p.clone()).is_ok());
+        for v in ["11", "v1812"] {
+            let names = FoamVersion::parse(v).unwrap().names();
+            let e = Case::new(p.clone(), names, Path::new("runs/x")).unwrap_err();
+            assert!(e.to_string().starts_with("cfd.morph.profile: "), "{v}: {e}");
+        }
+        // The constant profile needs nothing of the version.
+        let names = FoamVersion::parse("11").unwrap().names();
+        assert!(Case::new(CaseParams::smoke(), names, Path::new("runs/x")).is_ok());
+    }
+
+    #[test]
+    fn a_smooth_profile_writes_velocity_tables_that_stop_at_the_morph_end() {
+        let mut p = CaseParams::smoke();
+        p.morph_profile = crate::physics::morph::MorphProfile::Cosine;
+        let c = case(p.clone()).unwrap();
+        let text = c.point_motion(Path::new("no/mesh/needed")).unwrap();
+        assert!(text.contains("scale2          polynomial (((0 1 0) (1 1 1)));"));
+        assert!(!text.contains("nonuniform"));
+        // Two plateau rows per step, a leading 0 and a trailing 0 at T + Δt/2, per patch.
+        let rows = text
+            .lines()
+            .filter(|l| l.starts_with('(') && l.contains(" (0 "))
+            .count();
+        let steps = (p.morph_time / p.delta_t).round() as usize;
+        assert_eq!(rows, 2 * (2 * steps + 2), "{text}");
+        assert!(text.contains("(0.0205 (0 0 0))"), "{text}");
     }
 
     /// A v1912 case in `runs/x` (nothing is written).
