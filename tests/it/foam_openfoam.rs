@@ -25,6 +25,18 @@ fn installation() -> Option<Installation> {
     }
 }
 
+/// The case of `params` in `dir`, meshed, initialised and morphed.
+fn mesh_init_morph(inst: &Installation, params: &CaseParams, dir: &std::path::Path) -> Case {
+    let case = Case::new(params.clone(), inst.version.names(), dir).unwrap();
+    for stage in [Stage::Mesh, Stage::Init, Stage::Morph] {
+        case.prepare(stage).unwrap();
+        for c in case.commands(stage) {
+            run(inst, &c);
+        }
+    }
+    case
+}
+
 fn run(inst: &Installation, c: &FoamCommand) -> String {
     let t = Instant::now();
     let mut args = c.args.clone();
@@ -416,13 +428,7 @@ fn smooth_profile_moves_every_point_to_its_place() {
     let work = tempfile::tempdir().unwrap();
     let mut params = CaseParams::smoke();
     params.morph_profile = pipeline::physics::morph::MorphProfile::Cosine;
-    let case = Case::new(params.clone(), inst.version.names(), work.path()).unwrap();
-    for stage in [Stage::Mesh, Stage::Init, Stage::Morph] {
-        case.prepare(stage).unwrap();
-        for c in case.commands(stage) {
-            run(&inst, &c);
-        }
-    }
+    let case = mesh_init_morph(&inst, &params, work.path());
     let u = &case.layout.unsteady;
     let mesh = PolyMesh::read(&u.join("constant/polyMesh")).unwrap();
     let schedule = params.schedule();
@@ -503,13 +509,7 @@ fn smooth_profile_parallel_resumes_on_its_points() {
     let mut params = CaseParams::smoke();
     params.morph_profile = pipeline::physics::morph::MorphProfile::MinimumJerk;
     params.n_procs = 2;
-    let case = Case::new(params.clone(), inst.version.names(), work.path()).unwrap();
-    for stage in [Stage::Mesh, Stage::Init, Stage::Morph] {
-        case.prepare(stage).unwrap();
-        for c in case.commands(stage) {
-            run(&inst, &c);
-        }
-    }
+    let case = mesh_init_morph(&inst, &params, work.path());
     let u = &case.layout.unsteady;
     let mesh = PolyMesh::read(&u.join("constant/polyMesh")).unwrap();
     let end = format_time(params.morph_time);

@@ -350,30 +350,24 @@ fn a_solver_stage_refuses_an_allocation_that_does_not_fit_its_ranks() {
     let file = d.path().join("np2.yaml");
     std::fs::write(&file, t).unwrap();
     let w = d.path().join("w");
-    let o = Command::new(crate::util::BIN)
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--work-dir",
-            w.to_str().unwrap(),
-            "--only",
-            "geometry",
-        ])
-        .env("SLURM_NTASKS", "1")
-        .output()
-        .unwrap();
+    // `pipeline run` as inside a 1-task Slurm job.
+    let in_one_task = |extra: &[&str]| {
+        Command::new(crate::util::BIN)
+            .args([
+                "run",
+                file.to_str().unwrap(),
+                "--work-dir",
+                w.to_str().unwrap(),
+            ])
+            .args(extra)
+            .env("SLURM_NTASKS", "1")
+            .output()
+            .unwrap()
+    };
     // The geometry is no solver stage: it runs in a 1-task allocation.
+    let o = in_one_task(&["--only", "geometry"]);
     assert!(o.status.success(), "{}", describe(&o));
-    let o = Command::new(crate::util::BIN)
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--work-dir",
-            w.to_str().unwrap(),
-        ])
-        .env("SLURM_NTASKS", "1")
-        .output()
-        .unwrap();
+    let o = in_one_task(&[]);
     assert_eq!(o.status.code(), Some(1), "{}", describe(&o));
     assert!(
         text(&o.stderr)

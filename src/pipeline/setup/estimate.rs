@@ -279,7 +279,7 @@ mod tests {
     fn the_workstation_mesh_is_estimated_near_its_recorded_cells() {
         let works = estimate(&setup("span_extension"));
         let cells = works.iter().find(|w| w.what == "CFD cells").unwrap();
-        // The recording openfoam_cases/span_extension has 42 507 cells.
+        // The recording openfoam_cases/span_extension has 40 183 cells.
         assert!((2e4..1e5).contains(&cells.total()), "{cells}");
         let steps = works.iter().find(|w| w.what == "CFD time steps").unwrap();
         assert!((steps.total() - 3000.0).abs() < 1e-6, "{steps}");

@@ -375,7 +375,8 @@ fn settle_outcome(
     met: bool,
 ) -> Result<SettleOutcome, StageError> {
     let p = &case.params;
-    let max_end = p.morph_time + p.settle_time;
+    // T + max to 1e-12 s (0.4 + 0.2 would print 0.6000000000000001).
+    let max_end = ((p.morph_time + p.settle_time) * 1e12).round() / 1e12;
     let steps_saved = ((max_end - reached) / p.delta_t).round().max(0.0);
     let saved = (steps_saved * p.delta_t * 1e12).round() / 1e12;
     let stop = case.settle_stop().map_err(failed)?;

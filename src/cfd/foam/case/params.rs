@@ -154,7 +154,7 @@ impl MeshParams {
     }
 
     /// The workstation mesh (`mesh.preset: workstation`): about 40 k cells for the paper's
-    /// case (the recording `openfoam_cases/span_extension` has 42 507).
+    /// case (the recording `openfoam_cases/span_extension` has 40 183).
     pub fn c1() -> Self {
         Self {
             cell_size: 0.3,
