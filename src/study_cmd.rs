@@ -9,7 +9,7 @@ use anyhow::{Context, Result, bail};
 use pipeline::pipeline::Pipeline;
 use pipeline::pipeline::setup::Setup;
 use pipeline::spec::{Executor, Spec, Study};
-use pipeline::study::{CaseRun, CaseStatus, StudyOptions, StudyRun, case_dir};
+use pipeline::study::{CaseRun, CaseStatus, KeyNumbers, StudyOptions, StudyRun, case_dir};
 
 use super::{AeroArg, Command, WorkDirArg, backend, work_dir};
 
@@ -234,66 +234,12 @@ fn run(s: &StudyRun, opts: &StudyOptions, quiet: bool, json: bool) -> Result<()>
     Ok(())
 }
 
-/// One variant's key numbers of a case, m/s.
-#[derive(Debug, serde::Serialize)]
-struct KeyNumbers {
-    variant: String,
-    lowest_flutter_speed_morph_m_s: Option<f64>,
-    settled_flutter_speed_m_s: Option<f64>,
-}
-
 /// The key numbers of each variant of a case that is done (none otherwise).
 fn key_numbers(c: &CaseRun, status: &CaseStatus) -> Vec<KeyNumbers> {
     if *status != CaseStatus::Done {
         return Vec::new();
     }
-    let results = c.pipeline.work().join("results");
-    let rows: Vec<pipeline::results::FlutterTimeRow> =
-        pipeline::results::read_rows(&results).unwrap_or_default();
-    if rows.is_empty() {
-        return analytical_key_numbers(&results);
-    }
-    let mut variants: Vec<String> = Vec::new();
-    for r in &rows {
-        if !variants.contains(&r.variant) {
-            variants.push(r.variant.clone());
-        }
-    }
-    variants
-        .into_iter()
-        .map(|v| {
-            let (lo, settled) = pipeline::study::combine::key_numbers(&rows, &v);
-            KeyNumbers {
-                variant: v,
-                lowest_flutter_speed_morph_m_s: lo,
-                settled_flutter_speed_m_s: settled,
-            }
-        })
-        .collect()
-}
-
-/// An analytical case's key numbers: per variant the lowest flutter speed over its morph
-/// states and the flutter speed of its last (most extended) state.
-fn analytical_key_numbers(results: &Path) -> Vec<KeyNumbers> {
-    let rows: Vec<pipeline::results::SummaryRow> =
-        pipeline::results::read_rows(results).unwrap_or_default();
-    let mut out: Vec<KeyNumbers> = Vec::new();
-    for r in &rows {
-        if !out.iter().any(|k| k.variant == r.variant) {
-            let mine = rows.iter().filter(|x| x.variant == r.variant);
-            let lowest = mine
-                .clone()
-                .filter_map(|x| x.flutter_speed_m_s)
-                .min_by(f64::total_cmp);
-            let last = mine.max_by(|a, b| a.p.total_cmp(&b.p));
-            out.push(KeyNumbers {
-                variant: r.variant.clone(),
-                lowest_flutter_speed_morph_m_s: lowest,
-                settled_flutter_speed_m_s: last.and_then(|x| x.flutter_speed_m_s),
-            });
-        }
-    }
-    out
+    pipeline::study::case_key_numbers(&c.pipeline.work().join("results"))
 }
 
 fn print_table(s: &StudyRun, statuses: &[CaseStatus], keys: &[Vec<KeyNumbers>]) {

@@ -45,6 +45,14 @@ pub(super) fn keys(rows: &[SummaryRow], variant: &str) -> [Option<f64>; 3] {
     ]
 }
 
+/// The flutter speed of the variant's last (most extended) state.
+pub(super) fn last_state_speed(rows: &[SummaryRow], variant: &str) -> Option<f64> {
+    rows.iter()
+        .filter(|r| r.variant == variant)
+        .max_by(|a, b| a.p.total_cmp(&b.p))
+        .and_then(|r| r.flutter_speed_m_s)
+}
+
 /// A row's flutter speed, +∞ without one (for ordering).
 fn speed(r: &SummaryRow) -> f64 {
     r.flutter_speed_m_s.unwrap_or(f64::INFINITY)

@@ -265,6 +265,47 @@ pub fn key_numbers(rows: &[FlutterTimeRow], variant: &str) -> (Option<f64>, Opti
     (lowest, settled)
 }
 
+/// One variant's key numbers of a finished case, m/s.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct KeyNumbers {
+    pub variant: String,
+    /// The lowest flutter speed during the morph (analytical cases: over the morph states).
+    pub lowest_flutter_speed_morph_m_s: Option<f64>,
+    /// The settled flutter speed (analytical cases: the last, most extended state's).
+    pub settled_flutter_speed_m_s: Option<f64>,
+}
+
+/// The key numbers of each variant of the finished case whose results are in `results`:
+/// from `flutter_vs_time.csv` ([`key_numbers`], CFD slope) or, for an analytical case, from
+/// `flutter_summary.csv`. Nothing when neither reads.
+pub fn case_key_numbers(results: &Path) -> Vec<KeyNumbers> {
+    let rows: Vec<FlutterTimeRow> = crate::results::read_rows(results).unwrap_or_default();
+    if !rows.is_empty() {
+        let variants = super::figures::distinct(rows.iter().map(|r| r.variant.clone()));
+        return variants
+            .into_iter()
+            .map(|variant| {
+                let (lowest, settled) = key_numbers(&rows, &variant);
+                KeyNumbers {
+                    variant,
+                    lowest_flutter_speed_morph_m_s: lowest,
+                    settled_flutter_speed_m_s: settled,
+                }
+            })
+            .collect();
+    }
+    let rows: Vec<crate::results::SummaryRow> =
+        crate::results::read_rows(results).unwrap_or_default();
+    super::figures::distinct(rows.iter().map(|r| r.variant.clone()))
+        .into_iter()
+        .map(|variant| KeyNumbers {
+            lowest_flutter_speed_morph_m_s: super::analytical::keys(&rows, &variant)[0],
+            settled_flutter_speed_m_s: super::analytical::last_state_speed(&rows, &variant),
+            variant,
+        })
+        .collect()
+}
+
 /// A table of formatted cells with its header.
 pub(super) struct Csv {
     pub headers: Vec<String>,

@@ -17,4 +17,5 @@ pub mod run;
 pub mod schedule;
 pub mod share;
 
+pub use combine::{KeyNumbers, case_key_numbers};
 pub use run::{CaseRun, CaseStatus, StudyError, StudyOptions, StudyRun, case_dir, clean};

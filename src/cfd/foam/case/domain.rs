@@ -46,7 +46,7 @@ pub fn domain(p: &CaseParams) -> Result<Domain, CaseError> {
     let dhi = [x1, y1, z1];
     // Background cells of size h; refined (f > 1): the same box, f times as many cells along
     // each axis.
-    let f = if m.is_refined() { m.factor() } else { 1.0 };
+    let f = m.factor();
     let cells = [0, 1, 2].map(|k| ((dhi[k] - dlo[k]) / h * f).round().max(1.0) as u64);
     // The refinement box: one chord ahead of the leading edge, 7/3 chords behind the
     // trailing edge (the near wake), 2/3 chord beyond the extended tip (the tip vortex), one
