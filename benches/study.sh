@@ -7,8 +7,14 @@
 # included, run one after the other), below which no schedule can go, and the wall time
 # against the larger of the two bounds.
 #
+# A study whose cases share their whole start (study_smoke: one mesh and init for both
+# durations) cannot end before that start plus its longest case, with a core idle meanwhile:
+# there the bound is the chain. study_smoke_alpha has a store per angle, which run side by
+# side, so its bound is the work over the cores.
+#
 # Usage: benches/study.sh [SPEC...]   (default: pipelines/study_stub.yaml and, when OpenFOAM
-#                                      is installed, pipelines/study_smoke.yaml; needs
+#                                      is installed, pipelines/study_smoke.yaml and
+#                                      pipelines/study_smoke_alpha.yaml; needs
 #                                      `cargo build --release` and python3)
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -16,7 +22,7 @@ bin=${PIPELINE_BIN:-"$top/target/release/pipeline"}
 if [ $# -eq 0 ]; then
     set -- "$top/pipelines/study_stub.yaml"
     if command -v blockMesh >/dev/null 2>&1; then
-        set -- "$@" "$top/pipelines/study_smoke.yaml"
+        set -- "$@" "$top/pipelines/study_smoke.yaml" "$top/pipelines/study_smoke_alpha.yaml"
     fi
 fi
 cores=$(nproc)
@@ -49,6 +55,7 @@ ideal = work_s / used
 bound = max(ideal, chain)
 print(f"{name}: {len(cases)} cases, {len(stores)} shared store(s); wall {wall:.2f} s, "
       f"work after sharing {work_s:.2f} s on {used} core(s) = {ideal:.2f} s; ratio {wall / ideal:.3f}; "
-      f"longest chain {chain:.2f} s; wall / max(bounds) {wall / bound:.3f}")
+      f"longest chain {chain:.2f} s; wall / max(bounds) {wall / bound:.3f} "
+      f"(the study's own time beyond it {wall - bound:.2f} s)")
 PY
 done

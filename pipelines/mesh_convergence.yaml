@@ -43,4 +43,4 @@ cfd:
   slopes: {window: 0.02, evaluate_every: 0.05}
 study:
   vary:
-    cfd.mesh.refinement: [1, 1.75, 2.5]
+    cfd.mesh.refinement: [1, 2, 3, 4]

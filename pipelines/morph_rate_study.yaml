@@ -5,9 +5,9 @@
 # morph, so all six cases share them; each settle ends when the lift has settled.
 # Each case runs serial (cfd.parallel.np 1), two cases at a time on a 2-core workstation: no MPI
 # ranks compete for a core (on a loaded machine two 2-rank cases took 7.7 s per step instead of
-# 0.18). Estimated wall time on a quiet 2-core workstation (v1912): about 20 minutes (mesh + init
-# about 1 min; 2 x (400 + 800 + 1600) morph steps at about 0.34 s/step serial, two at a time;
-# settles about 1 min each).
+# 0.18). Measured on a 2-core workstation (v1912, 2026-12-22): 23 minutes (mesh + init 35 s;
+# 2 x (400 + 800 + 1600) morph steps at about 0.34 s/step serial, two at a time; settles
+# 0.5-2 min each). Findings in the README, "Morph rate and profile".
 # The paper's section 5: a 0.6 m chord NACA 0012 wing extends its semi-span from 1.5 m to
 # 2.0 m in 0.8 s (tip rigid at constant speed, the rest of the wing stretching), then the flow
 # settles for 2.2 s with the mesh held. OpenFOAM: snappyHexMesh, simpleFoam (Spalart-Allmaras,
@@ -19,7 +19,7 @@
 # telescopic box beam on the CFD wing's planform (chord 0.6 m, baseline semi-span 1.5 m);
 # p(t) = S(t)/S0 - 1 drives its three sections during the morph.
 #
-# Workstation mesh: about 42k cells, about 10 minutes serial on 2 cores.
+# Workstation mesh: about 40k cells (40 183).
 # Quick start without OpenFOAM: pipeline run pipelines/span_extension.yaml --aero canned
 name: morph_rate_study
 description: Morph duration and profile study of the paper case (1.5 -> 2.0 m in 0.4, 0.8, 1.6 s; constant and minimum-jerk tip motion)

@@ -22,6 +22,11 @@ pub struct Provenance {
     /// checkMesh's verdict, if a mesh was made by this run.
     #[serde(default)]
     pub check_mesh: Option<String>,
+    /// y+ on each wall patch at the end of the steady initialisation (the `yPlus` function
+    /// object), if this run's init wrote it: where the first cell sits against the wall
+    /// treatment's range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_plus: Option<Vec<crate::cfd::foam::yplus::PatchYPlus>>,
     /// The recording replayed (`canned` backend): its directory and its own provenance.
     #[serde(default)]
     pub recording: Option<serde_json::Value>,
@@ -50,6 +55,18 @@ impl Provenance {
         if let Some(c) = self.mesh_cells {
             let verdict = self.check_mesh.as_deref().unwrap_or("not checked");
             v.push(("mesh".into(), format!("{c} cells (checkMesh: {verdict})")));
+        }
+        if let Some(rows) = self.y_plus.as_ref().filter(|r| !r.is_empty()) {
+            let each: Vec<String> = rows
+                .iter()
+                .map(|r| {
+                    format!(
+                        "{}: min {:.1}, average {:.1}, max {:.1}",
+                        r.patch, r.min, r.average, r.max
+                    )
+                })
+                .collect();
+            v.push(("y+ (steady init)".into(), each.join("; ")));
         }
         if let Some(r) = &self.recording {
             v.push(("recording".into(), recording_line(r)));

@@ -74,28 +74,26 @@ pub fn write_all(study: &StudyRun, statuses: &[CaseStatus]) -> Result<(), Combin
         path: dir.clone(),
         source,
     })?;
-    let results: Vec<Option<CaseResults>> = study
-        .cases
-        .iter()
-        .zip(statuses)
-        .map(|(c, s)| read_case(c.pipeline.work(), s))
-        .collect::<Result<_, _>>()?;
-    let pairs = study
-        .pairs
-        .iter()
-        .filter_map(|&(a, b)| match (&results[a], &results[b]) {
-            (Some(x), Some(y)) => Some(pair(study, a, b, x, y)),
-            _ => None,
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let indexed: Vec<usize> = (0..study.cases.len()).collect();
+    let results: Vec<Option<CaseResults>> = super::par::map(&indexed, |&i| {
+        read_case(study.cases[i].pipeline.work(), &statuses[i])
+    })
+    .into_iter()
+    .collect::<Result<_, _>>()?;
+    let pairs = super::par::map(&study.pairs, |&(a, b)| match (&results[a], &results[b]) {
+        (Some(x), Some(y)) => Some(pair(study, a, b, x, y)),
+        _ => None,
+    })
+    .into_iter()
+    .flatten()
+    .collect::<Result<Vec<_>, _>>()?;
     let variants = variants(&results);
     let mut cases = cases_table(study, statuses, &results, &variants);
-    let summaries: Vec<_> = study
-        .cases
-        .iter()
-        .zip(statuses)
-        .map(|(c, s)| super::analytical::read(c.pipeline.work(), s))
-        .collect::<Result<_, _>>()?;
+    let summaries: Vec<_> = super::par::map(&indexed, |&i| {
+        super::analytical::read(study.cases[i].pipeline.work(), &statuses[i])
+    })
+    .into_iter()
+    .collect::<Result<_, _>>()?;
     super::analytical::add_columns(&mut cases, &summaries);
     write_table(&dir.join("cases.csv"), &cases)?;
     write_table(
@@ -105,20 +103,19 @@ pub fn write_all(study: &StudyRun, statuses: &[CaseStatus]) -> Result<(), Combin
     if !study.pairs.is_empty() {
         write_table(&dir.join("alpha_pairs.csv"), &pairs_table(study, &pairs))?;
     }
-    let mut figures =
-        super::figures::write(study, &results_view(&results), &pairs_view(&pairs), &dir)?;
+    let mut figures = super::figures::specs(study, &results_view(&results), &pairs_view(&pairs));
     for k in 0..study.paths.len() {
         if let Some(fig) = super::analytical::key_plot(study, &summaries, k) {
             let stem = format!("key_vs_{}", study.paths[k].replace(['.', '[', ']'], "_"));
-            figures.push(figure(
-                &dir,
+            figures.push(FigureSpec::new(
                 &stem,
                 &format!("Key numbers against {}", study.paths[k]),
                 "Lowest flutter and divergence speeds over each analytical case's morph states (first aerodynamic variant).",
-                &fig,
-            )?);
+                fig,
+            ));
         }
     }
+    let figures = render_all(&dir, &figures)?;
     let done = statuses.iter().filter(|s| **s == CaseStatus::Done).count();
     let notes = vec![
         format!(
@@ -494,16 +491,40 @@ pub(super) fn series(label: String, xy: impl IntoIterator<Item = (f64, Option<f6
 }
 
 /// Render and write a figure, and its entry in the report.
-pub(super) fn figure(
+/// A figure of the study: what to draw and how the report names it.
+pub(super) struct FigureSpec {
+    stem: String,
+    title: String,
+    caption: String,
+    plot: XyPlot,
+}
+
+impl FigureSpec {
+    pub(super) fn new(stem: &str, title: &str, caption: &str, plot: XyPlot) -> Self {
+        FigureSpec {
+            stem: stem.into(),
+            title: title.into(),
+            caption: caption.into(),
+            plot,
+        }
+    }
+}
+
+/// Render every figure (on the machine's cores) and write it as `<stem>.svg` and `.png`;
+/// their entries in the report, in order.
+pub(super) fn render_all(
     dir: &Path,
-    stem: &str,
-    title: &str,
-    caption: &str,
-    fig: &XyPlot,
-) -> Result<ReportFigure, CombineError> {
-    let rendered = render(fig)?;
-    rendered.write(dir, stem)?;
-    Ok(ReportFigure::from_rendered(title, caption, &rendered, stem))
+    specs: &[FigureSpec],
+) -> Result<Vec<ReportFigure>, CombineError> {
+    super::par::map(specs, |f| {
+        let rendered = render(&f.plot)?;
+        rendered.write(dir, &f.stem)?;
+        Ok(ReportFigure::from_rendered(
+            &f.title, &f.caption, &rendered, &f.stem,
+        ))
+    })
+    .into_iter()
+    .collect()
 }
 
 /// The study's page.

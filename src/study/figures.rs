@@ -2,27 +2,23 @@
 //! gives the varied values with their units), the ΔC_L/Δα flutter speeds of the alpha pairs,
 //! and each case's key numbers against each varied parameter.
 
-use std::path::Path;
-
 use serde_json::Value;
 
 use crate::report::figures::{Series, XyPlot};
-use crate::report::html::ReportFigure;
 use crate::results::FlutterTimeRow;
 
-use super::combine::{CaseView, CombineError, PairView, figure, key_numbers, series};
+use super::combine::{CaseView, FigureSpec, PairView, key_numbers, series};
 use super::run::StudyRun;
 
-/// Render and write every figure; their entries in the report, in order.
-pub(super) fn write(
+/// Every figure, in report order (rendered by [`super::combine::render_all`]).
+pub(super) fn specs(
     study: &StudyRun,
     cases: &[CaseView<'_>],
     pairs: &[PairView<'_>],
-    dir: &Path,
-) -> Result<Vec<ReportFigure>, CombineError> {
+) -> Vec<FigureSpec> {
     let mut out = Vec::new();
     if cases.iter().all(Option::is_none) {
-        return Ok(out);
+        return out;
     }
     let mut flutter = time_series(study, cases, |r| r.flutter_speed_cfd_m_s);
     for &(low, high, rows) in pairs {
@@ -42,39 +38,36 @@ pub(super) fn write(
         y_label: "flutter speed V_F (m/s)".into(),
         series: flutter,
     };
-    out.push(figure(
-        dir,
+    out.push(FigureSpec::new(
         "flutter_vs_time",
         "Flutter speed against time",
         "Flutter speed with each case's CFD lift-curve slope (and with the pairs' ΔC_L/Δα) during and after the morph.",
-        &fig,
-    )?);
+        fig,
+    ));
     let fig = XyPlot {
         title: "Lift against time, a curve per case".into(),
         x_label: "time (s)".into(),
         y_label: "lift (N)".into(),
         series: time_series(study, cases, |r| Some(r.lift_n)),
     };
-    out.push(figure(
-        dir,
+    out.push(FigureSpec::new(
         "lift_vs_time",
         "Lift against time",
         "CFD lift of the semi-wing.",
-        &fig,
-    )?);
+        fig,
+    ));
     for (k, path) in study.paths.iter().enumerate() {
         if let Some(fig) = key_plot(study, cases, k) {
             let stem = format!("key_vs_{}", path.replace(['.', '[', ']'], "_"));
-            out.push(figure(
-                dir,
+            out.push(FigureSpec::new(
                 &stem,
                 &format!("Key numbers against {path}"),
                 "Lowest flutter speed during the morph and settled flutter speed (first aerodynamic variant, CFD slope).",
-                &fig,
-            )?);
+                fig,
+            ));
         }
     }
-    Ok(out)
+    out
 }
 
 /// A curve per case (and variant, when there are several) of `y` against time.

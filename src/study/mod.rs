@@ -6,13 +6,15 @@
 //!   case in `<work>/cases/<id>/`;
 //! - [`share`]: stages with identical fingerprints in several cases run once;
 //! - [`schedule`]: the cases on worker threads within a core budget, with progress;
-//! - [`combine`]: the combined CSVs, figures and report in `<work>/results/`.
+//! - [`combine`]: the combined CSVs, figures and report in `<work>/results/`;
+//! - [`par`]: the study's own work after its cases on the machine's cores.
 
 mod analytical;
 pub mod combine;
 mod figures;
 pub mod gci;
 pub mod mesh_convergence;
+mod par;
 pub mod run;
 pub mod schedule;
 pub mod share;

@@ -279,6 +279,13 @@ impl StudyRun {
                     .collect(),
                 cores: np(&self.stores[k]),
                 counted: false,
+                cost: cost(
+                    &self.stores[k],
+                    own_stages(
+                        &store.chain,
+                        store.from.map(|j| &self.share.stores[j].chain),
+                    ),
+                ),
             });
             what.push(Job::Store(k));
         }
@@ -291,6 +298,13 @@ impl StudyRun {
                     .collect(),
                 cores: np(&self.cases[c].pipeline),
                 counted: true,
+                cost: cost(
+                    &self.cases[c].pipeline,
+                    own_stages(
+                        &self.fingerprints[c],
+                        self.share.seed[c].map(|k| &self.share.stores[k].chain),
+                    ),
+                ),
             });
             what.push(Job::Case(c));
         }
@@ -418,13 +432,12 @@ impl StudyRun {
 
     /// Per case, where it stands (from its manifest).
     pub fn statuses(&self) -> Result<Vec<CaseStatus>, StudyError> {
-        self.cases
-            .iter()
-            .map(|c| {
-                let report = c.pipeline.status()?;
-                Ok(CaseStatus::of(&report.plan.stages))
-            })
-            .collect()
+        super::par::map(&self.cases, |c| {
+            let report = c.pipeline.status()?;
+            Ok(CaseStatus::of(&report.plan.stages))
+        })
+        .into_iter()
+        .collect()
     }
 
     /// The status table: a line per case, or every stage of one case.
@@ -583,6 +596,67 @@ fn split_force(force: &[String], own: &[&str], seeded: &[&str]) -> (Vec<String>,
         mine.push(next.to_string());
     }
     (mine, reseed)
+}
+
+/// Rough serial costs on a 2-core workstation (v1912, 2026-12-18, the paper case's 42.5 k-cell
+/// mesh), only to order a study's tasks: a PISO step 0.347 s, a SIMPLE iteration 0.125 s,
+/// the mesh 7 s; a p-k point (state, speed, mode) 0.45 µs (`cargo bench --bench pk_sweep`).
+const SECONDS_PER_CELL_STEP: f64 = 0.347 / 42_500.0;
+const SECONDS_PER_CELL_ITERATION: f64 = 0.125 / 42_500.0;
+const SECONDS_PER_MESH_CELL: f64 = 7.0 / 42_500.0;
+const SECONDS_PER_PK_POINT: f64 = 0.45e-6;
+
+/// A task's estimated wall time in seconds, for the schedule's order: the stages in
+/// `stages` that it runs, from the work estimate's cells, iterations, time steps and p-k
+/// points at the costs above, the solver stages ÷ their ranks.
+fn cost<'a>(p: &Pipeline, stages: impl Iterator<Item = &'a str>) -> f64 {
+    use crate::pipeline::setup::estimate;
+    let setup = p.setup();
+    // The p-k points without the k-iteration bound (which multiplies the estimate's limit).
+    let points: f64 = estimate::estimate(setup).first().map_or(0.0, |w| {
+        w.factors
+            .iter()
+            .filter(|f| f.field != "flutter.max_iterations")
+            .map(|f| f.value)
+            .product()
+    });
+    let cfd = setup.cfd.as_ref();
+    let cells = cfd.and_then(estimate::cell_count).unwrap_or(0.0);
+    let np = np(p) as f64;
+    let steps = |seconds: f64| match cfd.map(|c| c.run) {
+        Some(crate::spec::CfdRun::Full) => cfd.map_or(0.0, |c| seconds / c.inputs.solver.time_step),
+        _ => 0.0,
+    };
+    let (duration, settle, iterations) = cfd.map_or((0.0, 0.0, 0.0), |c| {
+        let m = &c.inputs.morph;
+        (
+            m.duration,
+            m.settle,
+            f64::from(c.inputs.solver.init_iterations),
+        )
+    });
+    stages
+        .map(|stage| match stage {
+            "mesh" => cells * SECONDS_PER_MESH_CELL,
+            "init" => cells * iterations * SECONDS_PER_CELL_ITERATION / np,
+            "morph" => cells * steps(duration) * SECONDS_PER_CELL_STEP / np,
+            "settle" => cells * steps(settle) * SECONDS_PER_CELL_STEP / np,
+            "flutter" => points * SECONDS_PER_PK_POINT,
+            _ => 0.0,
+        })
+        .sum()
+}
+
+/// The stages of `chain` that a task runs itself: those not in the chain of the store it
+/// is seeded from.
+fn own_stages<'a>(
+    chain: &'a [(String, String)],
+    seeded: Option<&'a Vec<(String, String)>>,
+) -> impl Iterator<Item = &'a str> {
+    chain
+        .iter()
+        .filter(move |(stage, _)| !seeded.is_some_and(|s| s.iter().any(|(x, _)| x == stage)))
+        .map(|(stage, _)| stage.as_str())
 }
 
 /// The MPI ranks of a pipeline (1 without CFD).

@@ -1,8 +1,13 @@
 //! Running the tasks of a study (shared stores, then cases) on worker threads within a core
 //! budget: a task starts when the tasks it depends on have finished well, at most `jobs` run at
 //! once and their cores (each case's MPI ranks) stay within the budget (a task larger than
-//! the budget runs alone). A line per task start and finish, with the study's total and an
-//! ETA, goes to the progress writer.
+//! the budget runs alone). Of the tasks that may start, the one with the longest estimated
+//! work ahead of it (its own and its longest chain of dependents, the "bottom level" of list
+//! scheduling) starts first: a shared store before the cases waiting on it, and among
+//! independent cases the longest first (Graham's LPT rule, whose makespan on m cores is at
+//! most 4/3 − 1/(3m) of the best schedule's). In the given order a 0.4, 0.8, 1.6 s morph
+//! study on 2 cores would start the 1.6 s case only when the 0.4 s one ends. A line per
+//! task start and finish, with the study's total and an ETA, goes to the progress writer.
 
 use std::io::Write;
 use std::sync::{Condvar, Mutex};
@@ -22,6 +27,9 @@ pub struct Task {
     pub cores: usize,
     /// Whether it counts towards the study's total (cases do, shared stores not).
     pub counted: bool,
+    /// Its estimated work, in any unit common to the study's tasks (CFD cell-steps, p-k
+    /// point evaluations): among the tasks that may start, the largest starts first.
+    pub cost: f64,
 }
 
 /// How a task ended.
@@ -55,6 +63,10 @@ struct Board {
     running: usize,
     counted_done: usize,
     counted_seconds: f64,
+    /// The estimated cost of the counted tasks that finished well, for the ETA.
+    counted_cost: f64,
+    /// When each running task started.
+    since: Vec<Option<Instant>>,
 }
 
 /// Run `tasks` with `run(index)` on up to `jobs` threads within `cores` cores; stop starting
@@ -76,8 +88,11 @@ where
         running: 0,
         counted_done: 0,
         counted_seconds: 0.0,
+        counted_cost: 0.0,
+        since: vec![None; tasks.len()],
     });
     let wake = Condvar::new();
+    let rank = bottom_levels(tasks);
     let t0 = Instant::now();
     let total = tasks.iter().filter(|t| t.counted).count();
     let say = |line: String| {
@@ -88,7 +103,7 @@ where
     std::thread::scope(|scope| {
         for _ in 0..jobs.max(1) {
             scope.spawn(|| {
-                while let Some(i) = next_task(tasks, &board, &wake, jobs, cores, cancel) {
+                while let Some(i) = next_task(tasks, &rank, &board, &wake, jobs, cores, cancel) {
                     say(format!("{}: started", tasks[i].label));
                     let started = Instant::now();
                     let outcome = match run(i) {
@@ -117,6 +132,7 @@ where
 /// left to start.
 fn next_task(
     tasks: &[Task],
+    rank: &[f64],
     board: &Mutex<Board>,
     wake: &Condvar,
     jobs: usize,
@@ -132,22 +148,74 @@ fn next_task(
         if waiting.is_empty() {
             return None;
         }
-        let ready = waiting.into_iter().find(|&i| {
-            let deps_done = tasks[i]
-                .deps
-                .iter()
-                .all(|&d| matches!(&b.states[d], State::Ended(o) if o.is_done()));
-            let fits = b.running == 0 || b.cores_used + tasks[i].cores <= cores;
-            deps_done && fits && b.running < jobs.max(1)
-        });
+        let ready = waiting
+            .into_iter()
+            .filter(|&i| {
+                let deps_done = tasks[i]
+                    .deps
+                    .iter()
+                    .all(|&d| matches!(&b.states[d], State::Ended(o) if o.is_done()));
+                let fits = b.running == 0 || b.cores_used + tasks[i].cores <= cores;
+                deps_done && fits && b.running < jobs.max(1)
+            })
+            // The most work ahead first; the first in task order among equals.
+            .reduce(|best, i| if rank[i] > rank[best] { i } else { best });
         if let Some(i) = ready {
             b.states[i] = State::Running;
+            b.since[i] = Some(Instant::now());
             b.running += 1;
             b.cores_used += tasks[i].cores;
             return Some(i);
         }
         b = wake.wait(b).unwrap_or_else(|e| e.into_inner());
     }
+}
+
+/// The study's time left: the counted cases not yet ended, at the seconds per unit of
+/// estimated cost the finished ones took (their mean time when the costs say nothing), less
+/// what the running ones have already spent, spread over the jobs (and no less than the
+/// longest one left).
+fn eta(tasks: &[Task], b: &Board, jobs: usize) -> Option<f64> {
+    if b.counted_done == 0 {
+        return None;
+    }
+    let open: Vec<usize> = (0..tasks.len())
+        .filter(|&k| tasks[k].counted && !matches!(b.states[k], State::Ended(_)))
+        .collect();
+    let per_cost = (b.counted_cost > 0.0).then(|| b.counted_seconds / b.counted_cost);
+    let mean = b.counted_seconds / b.counted_done as f64;
+    let ahead: Vec<f64> = open
+        .iter()
+        .map(|&k| {
+            let whole = per_cost.map_or(mean, |r| r * tasks[k].cost);
+            let spent = b.since[k].map_or(0.0, |t| t.elapsed().as_secs_f64());
+            (whole - spent).max(0.0)
+        })
+        .collect();
+    let spread = ahead.iter().sum::<f64>() / open.len().clamp(1, jobs.max(1)) as f64;
+    Some(ahead.iter().copied().fold(spread, f64::max))
+}
+
+/// Each task's cost plus the costliest chain of tasks that depend on it (bottom level).
+fn bottom_levels(tasks: &[Task]) -> Vec<f64> {
+    let mut level: Vec<f64> = tasks.iter().map(|t| t.cost.max(0.0)).collect();
+    // Relax until nothing changes: at most one pass per task for an acyclic graph.
+    for _ in 0..tasks.len() {
+        let mut changed = false;
+        for (i, t) in tasks.iter().enumerate() {
+            for &d in t.deps.iter().filter(|&&d| d < tasks.len()) {
+                let via = tasks[d].cost.max(0.0) + level[i];
+                if via > level[d] {
+                    level[d] = via;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    level
 }
 
 /// Tasks that can never start (a dependency did not finish well, or the study is cancelled)
@@ -203,21 +271,18 @@ fn finish(
     {
         b.counted_done += 1;
         b.counted_seconds += s;
+        b.counted_cost += tasks[i].cost;
     }
     b.states[i] = State::Ended(outcome);
+    b.since[i] = None;
     let ended = (0..tasks.len())
         .filter(|&k| tasks[k].counted && matches!(b.states[k], State::Ended(_)))
         .count();
     let elapsed = t0.elapsed().as_secs_f64();
     let left = total.saturating_sub(ended);
-    let eta = if b.counted_done > 0 && left > 0 {
-        let mean = b.counted_seconds / b.counted_done as f64;
-        format!(
-            ", ETA {}",
-            format_duration(mean * left as f64 / left.min(jobs.max(1)) as f64)
-        )
-    } else {
-        String::new()
+    let eta = match eta(tasks, &b, jobs) {
+        Some(s) if left > 0 => format!(", ETA {}", format_duration(s)),
+        _ => String::new(),
     };
     format!(
         "{}: {what} [study: {ended}/{total} cases, {} elapsed{eta}]",
@@ -237,6 +302,7 @@ mod tests {
             deps: deps.to_vec(),
             cores,
             counted: true,
+            cost: 1.0,
         }
     }
 
@@ -281,5 +347,59 @@ mod tests {
         });
         assert_eq!(out.iter().filter(|o| o.is_done()).count(), 1);
         assert!(out.iter().any(|o| matches!(o, Outcome::NotRun(_))));
+    }
+
+    #[test]
+    fn the_task_with_the_most_work_starts_first() {
+        // Three morphs of 0.4, 0.8 and 1.6 s after a shared store, on 2 cores: in task
+        // order the 1.6 s case would start when the 0.4 s one ends (makespan 0.4 + 1.6);
+        // largest first it starts at once (makespan 1.6, the 0.4 after the 0.8).
+        let mut tasks = vec![task("store", &[], 1)];
+        for (label, cost) in [("0.4", 0.4), ("0.8", 0.8), ("1.6", 1.6)] {
+            tasks.push(Task {
+                cost,
+                ..task(label, &[0], 1)
+            });
+        }
+        let order = Mutex::new(Vec::new());
+        let progress: Mutex<Box<dyn Write + Send>> = Mutex::new(Box::new(std::io::sink()));
+        let out = run_all(&tasks, 2, 2, &CancelToken::new(), &progress, |i| {
+            order.lock().unwrap().push(i);
+            std::thread::sleep(std::time::Duration::from_millis(
+                (tasks[i].cost * 50.0) as u64,
+            ));
+            Ok(())
+        });
+        assert!(out.iter().all(Outcome::is_done));
+        let order = order.into_inner().unwrap();
+        // The two that start together may log in either order; the 0.4 s case comes last.
+        assert_eq!((order[0], order[3]), (0, 1), "{order:?}");
+        assert!(
+            order[1..3].contains(&3) && order[1..3].contains(&2),
+            "{order:?}"
+        );
+    }
+
+    #[test]
+    fn a_store_ranks_by_the_work_waiting_on_it() {
+        let tasks = vec![
+            Task {
+                cost: 3.0,
+                ..task("alone", &[], 1)
+            },
+            Task {
+                cost: 1.0,
+                ..task("store", &[], 1)
+            },
+            Task {
+                cost: 2.5,
+                ..task("a", &[1], 1)
+            },
+            Task {
+                cost: 2.0,
+                ..task("b", &[1], 1)
+            },
+        ];
+        assert_eq!(bottom_levels(&tasks), [3.0, 3.5, 2.5, 2.0]);
     }
 }

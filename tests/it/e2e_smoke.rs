@@ -1327,6 +1327,17 @@ fn settle_ends_when_the_lift_has_settled() {
         serde_json::from_str(&std::fs::read_to_string(work.join("results/summary.json")).unwrap())
             .unwrap();
     assert_eq!(summary["settle"], s);
+    // The provenance names the wall's y+ at the end of the init, as the init recorded it.
+    let wing = summary["provenance"]["y_plus"]
+        .as_array()
+        .and_then(|rows| rows.iter().find(|r| r["patch"] == "wing"))
+        .unwrap_or_else(|| panic!("no wing y+ in {}", summary["provenance"]));
+    let (lo, avg, hi) = (
+        wing["min"].as_f64().unwrap(),
+        wing["average"].as_f64().unwrap(),
+        wing["max"].as_f64().unwrap(),
+    );
+    assert!(0.0 < lo && lo <= avg && avg <= hi, "{wing}");
     let flutter = read_csv(&work.join("results/flutter_vs_time.csv"));
     let last = flutter.iter().map(|r| num(r, "time_s")).fold(0.0, f64::max);
     assert!(
@@ -1338,6 +1349,7 @@ fn settle_ends_when_the_lift_has_settled() {
         page.contains(&format!("settled at t = {end} s")),
         "report.html"
     );
+    assert!(page.contains("y+ (steady init)"), "report.html: y+");
 
     // Settled is done: a rerun recomputes nothing.
     let again = run(&spec, &work, &[]);

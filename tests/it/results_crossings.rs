@@ -36,6 +36,7 @@ fn provenance() -> Provenance {
         openfoam: None,
         mesh_cells: None,
         check_mesh: None,
+        y_plus: None,
         recording: None,
         spec_file: "goland.yaml".into(),
         spec_sha256: None,

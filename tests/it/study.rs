@@ -478,6 +478,145 @@ fn smoke_study_meshes_and_initialises_once_with_openfoam() {
     assert!(rows.iter().all(|r| r[status] == "done"), "{rows:?}");
 }
 
+/// A column of a CSV as numbers.
+fn numbers(headers: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
+    let c = col(headers, name);
+    rows.iter().map(|r| r[c].parse().unwrap()).collect()
+}
+
+/// The smoke study over the two profiles with the real OpenFOAM (morph_rate_smoke.yaml's
+/// 1.5 → 1.75 m in 0.2 s, one shared mesh and init): each case's span follows its own S(t);
+/// the constant-speed tip stops impulsively (its acceleration a delta at T), the minimum-jerk
+/// tip at rest with zero acceleration, so the incompressible flow's added-mass response makes
+/// the lift jump at the step after T for the constant profile and hardly at all for the
+/// smooth one; the final wing is the same, so the settled lifts agree.
+///
+/// (On a 0.02 s morph, still inside the flow's starting transient, the settle's restart at T
+/// kicks the lift of either profile, by −6.4 N for the minimum-jerk wing at rest: README,
+/// "Morph rate and profile"; hence the longer morph here.)
+#[test]
+fn smoke_study_over_the_profiles_with_openfoam() {
+    if !crate::util::have_openfoam() {
+        return;
+    }
+    let d = scratch("study_smoke_profiles");
+    let text = std::fs::read_to_string(shipped("morph_rate_smoke"))
+        .unwrap()
+        .replace(
+            "duration: 0.4, settle: {max: 0.4,",
+            "duration: 0.2, settle: {max: 0.1,",
+        )
+        .replace(
+            "    cfd.morph.duration: [0.2, 0.4]                 # s\n",
+            "",
+        );
+    assert!(text.contains("duration: 0.2, settle: {max: 0.1,") && !text.contains("[0.2, 0.4]"));
+    let spec = d.path().join("profiles.yaml");
+    std::fs::write(&spec, text).unwrap();
+    let work = d.path().join("w");
+    run_ok(&spec, &work, &[]);
+    assert_eq!(std::fs::read_dir(work.join("shared")).unwrap().count(), 1);
+    let (t_end, dt, s0, s1) = (0.2, 0.001, 1.5, 1.75);
+    let mut stop_jump = Vec::new();
+    let mut settled = Vec::new();
+    for (id, phi) in [
+        ("profile-constant", (|x: f64| x) as fn(f64) -> f64),
+        ("profile-minimum_jerk", |x: f64| {
+            10.0 * x.powi(3) - 15.0 * x.powi(4) + 6.0 * x.powi(5)
+        }),
+    ] {
+        let res = work.join("cases").join(id).join("results");
+        let (h, rows) = csv(&res.join("forces.csv"));
+        let (t, span, lift) = (
+            numbers(&h, &rows, "time_s"),
+            numbers(&h, &rows, "span_m"),
+            numbers(&h, &rows, "lift_n"),
+        );
+        for (ti, si) in t.iter().zip(&span) {
+            let want = s0 + (s1 - s0) * phi((ti / t_end).min(1.0));
+            assert!(
+                (si - want).abs() < 1e-9,
+                "{id} t={ti}: span {si}, S(t) {want}"
+            );
+        }
+        let at = |x: f64| {
+            t.iter()
+                .position(|ti| (ti - x).abs() < dt / 10.0)
+                .unwrap_or_else(|| panic!("{id}: no row at t = {x}"))
+        };
+        stop_jump.push((lift[at(t_end + dt)] - lift[at(t_end)]).abs());
+        settled.push(*lift.last().unwrap());
+    }
+    eprintln!("lift change at the stop: {stop_jump:?} N; last lift: {settled:?} N");
+    assert!(
+        stop_jump[0] > 5.0 * stop_jump[1],
+        "the impulsive stop should move the lift far more: {stop_jump:?}"
+    );
+    assert!(
+        (settled[0] - settled[1]).abs() <= 0.01 * settled[1],
+        "same final wing: {settled:?}"
+    );
+}
+
+/// The four-case smoke study with the real OpenFOAM (durations 0.02 and 0.04 s × −2° and
+/// +2°): a store per angle (the angle pitches the wing, so each has its own mesh); the pairs'
+/// ΔC_L/Δα of two real CFD runs against each angle's own C_L/α. The NACA 0012 is symmetric,
+/// C_L(−α) = −C_L(α), so the two are equal but for the CFD's own noise; that noise is
+/// measured here independently as the median change of C_L between successive evaluation
+/// times of one case (the unsteady scatter of the lift on this mesh, about 1 %), and the pair
+/// must agree with both angles' slopes within it at every time.
+#[test]
+fn smoke_alpha_study_pairs_two_real_cfd_runs() {
+    if !crate::util::have_openfoam() {
+        return;
+    }
+    let d = scratch("study_smoke_alpha");
+    let work = d.path().join("w");
+    run_ok(&shipped("study_smoke_alpha"), &work, &[]);
+    assert_eq!(std::fs::read_dir(work.join("shared")).unwrap().count(), 2);
+    let (h, rows) = csv(&work.join("results/alpha_pairs.csv"));
+    assert!(rows.len() > 10, "{rows:?}");
+    let (case, pair_case) = (col(&h, "case"), col(&h, "pair_case"));
+    let (t, pair) = (
+        numbers(&h, &rows, "time_s"),
+        numbers(&h, &rows, "pair_slope_per_rad"),
+    );
+    let mut worst: f64 = 0.0;
+    let mut noise = Vec::new();
+    let mut ids: Vec<&String> = rows
+        .iter()
+        .flat_map(|r| [&r[case], &r[pair_case]])
+        .collect();
+    ids.sort();
+    ids.dedup();
+    assert_eq!(ids.len(), 4, "{ids:?}");
+    for id in ids {
+        let (oh, orows) = csv(&work.join("cases").join(id).join("results/slopes.csv"));
+        let (ot, slope, cl) = (
+            numbers(&oh, &orows, "time_s"),
+            numbers(&oh, &orows, "slope_per_rad"),
+            numbers(&oh, &orows, "cl"),
+        );
+        noise.extend(cl.windows(2).map(|w| ((w[1] - w[0]) / w[0]).abs()));
+        for (r, (ti, pi)) in rows.iter().zip(t.iter().zip(&pair)) {
+            if r[case] != *id && r[pair_case] != *id {
+                continue;
+            }
+            let k = ot
+                .iter()
+                .position(|x| (x - ti).abs() < 1e-12)
+                .unwrap_or_else(|| panic!("{id} has no time {ti}"));
+            worst = worst.max((pi - slope[k]).abs() / slope[k]);
+        }
+    }
+    noise.sort_by(f64::total_cmp);
+    let median = noise[noise.len() / 2];
+    eprintln!(
+        "alpha pairs: largest |ΔC_L/Δα − C_L/α| / (C_L/α) = {worst:.2e}; the CFD's own noise (median step-to-step change of C_L) {median:.2e}"
+    );
+    assert!(worst <= median, "{worst:.2e} > {median:.2e}");
+}
+
 /// The stub study over the morph profiles (0.8 s, α = 4°): each case's flutter states sit on
 /// its own S(t) (constant: S0 + V·t; minimum jerk: S0 + (S1 − S0)(10τ³ − 15τ⁴ + 6τ⁵); cosine:
 /// S0 + (S1 − S0)(1 − cos πτ)/2), the smooth profiles trail the constant one early in the

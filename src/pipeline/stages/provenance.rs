@@ -8,6 +8,7 @@ use crate::spec::AeroBackend;
 use super::Env;
 use super::forces::ForcesOutput;
 use super::mesh::MeshOutput;
+use super::solve::SolveOutput;
 
 /// The provenance of results written now by a stage of `env`'s pipeline.
 pub fn provenance(env: &Env<'_>, ctx: &StageContext) -> Provenance {
@@ -19,6 +20,7 @@ pub fn provenance(env: &Env<'_>, ctx: &StageContext) -> Provenance {
     };
     let mesh: Option<MeshOutput> = ctx.upstream("mesh").ok();
     let forces: Option<ForcesOutput> = ctx.upstream("forces").ok();
+    let init: Option<SolveOutput> = ctx.upstream("init").ok();
     let recording = forces
         .map(|f| f.origin)
         .filter(|o| o.get("backend").and_then(|b| b.as_str()) == Some("canned"));
@@ -29,6 +31,7 @@ pub fn provenance(env: &Env<'_>, ctx: &StageContext) -> Provenance {
         openfoam: env.foam.map(|i| i.version.tag()),
         mesh_cells: mesh.as_ref().and_then(|m| m.cells),
         check_mesh: mesh.and_then(|m| m.check_mesh),
+        y_plus: init.and_then(|i| i.y_plus),
         recording,
         spec_file: spec_file.display().to_string(),
         spec_sha256: std::fs::read(spec_file)
