@@ -1,17 +1,17 @@
 # Mesh convergence of the paper's case (pipelines/span_extension.yaml): the steady state at
-# t = 0 on three systematically refined meshes, cfd.mesh.refinement 1, 1.75 and 2.5 (every
-# cell dimension divided by sqrt(2) per level: background, surface, transition bands and prism
-# layers together; level 1 is the workstation mesh). Steps of 0.75 level give a constant
-# refinement ratio r = sqrt(2)^0.75 = 1.297: 42 507, 92 096 and 188 456 cells, a few CPU
-# minutes in all (measured 2026-12-18; results in the README, "Mesh convergence"). They are not
-# yet in the asymptotic range (oscillatory, GCI 17 %): levels 2, 3, 4 (r = 1.41, up to about
-# 1 M cells) are the next study. The steady lift is enough for the slope a = C_L/alpha at
-# t = 0, so the cases stop after the steady initialisation (cfd.run: steady). The study writes results/mesh_convergence.csv: the observed order, the
-# Richardson-extrapolated C_L and slope and the grid convergence index (Celik et al. 2008).
+# t = 0 on four systematically refined meshes, cfd.mesh.refinement 1, 2, 3 and 4 (every cell
+# dimension divided by sqrt(2) per level: background, surface, transition bands and prism
+# layers together; level 1 is the workstation mesh): 40 183, 103 230, 305 786 and 866 832
+# cells, 25 minutes on 2 cores (measured 2026-12-22). The steady lift is enough for the slope
+# a = C_L/alpha at t = 0, so the cases stop after the steady initialisation (cfd.run: steady).
+# The study writes results/mesh_convergence.csv from the three finest levels: the observed
+# order, the Richardson-extrapolated C_L and slope and the grid convergence index (Celik et
+# al. 2008). Results, and why level 2 does not belong to the family (its edge refinement did
+# not take hold), in the README, "Mesh convergence".
 #
 #   pipeline run pipelines/mesh_convergence.yaml
 name: mesh_convergence
-description: The paper's case at three systematic mesh refinements, steady state at t = 0; grid convergence index of C_L and the slope
+description: The paper's case at four systematic mesh refinements, steady state at t = 0; grid convergence index of C_L and the slope from the three finest
 wing:
   telescopic:
     semi_span: 1.5

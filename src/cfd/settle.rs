@@ -82,9 +82,38 @@ pub fn settled_at(times: &[f64], values: &[f64], window: usize, tolerance: f64) 
     None
 }
 
+/// The largest distance of the last `window` values from their mean, max |v_j − v̄| (the
+/// band the settled lift stays in). The criterion of [`settled_at`] tests the latest value
+/// alone, |v − v̄| ≤ tol, which a lift oscillating about a drifting mean meets at a crossing;
+/// this band shows whether the whole window was settled. `None` with fewer values.
+pub fn window_spread(values: &[f64], window: usize) -> Option<f64> {
+    let window = window.max(1);
+    let last = values.get(values.len().checked_sub(window)?..)?;
+    let mean = last.iter().sum::<f64>() / window as f64;
+    Some(last.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_spread_of_a_drift_exceeds_its_end_test() {
+        // A lift falling 1 % per window while it oscillates by ±0.6 %: the end test holds at
+        // a crossing of the window's mean, the band of that window is ten times wider.
+        let v: Vec<f64> = (0..600)
+            .map(|i| {
+                let i = i as f64;
+                100.0 - i / 200.0 + 0.6 * (2.0 * std::f64::consts::PI * i / 67.0).sin()
+            })
+            .collect();
+        let t: Vec<f64> = (0..600).map(|i| i as f64).collect();
+        let at = settled_at(&t, &v, 200, 0.1).expect("a crossing") as usize;
+        let spread = window_spread(&v[..=at], 200).unwrap();
+        assert!(spread > 10.0 * 0.1, "{spread}");
+        assert_eq!(window_spread(&[1.0, 3.0], 2), Some(1.0));
+        assert_eq!(window_spread(&[1.0], 2), None);
+    }
 
     #[test]
     fn window_and_tolerance() {

@@ -38,6 +38,24 @@ pub struct SettleWatch {
     state: Mutex<State>,
 }
 
+/// The settle's times and lift (Fz of the `forces` function object) after the morph's end
+/// `morph_end`, as the case in `case_dir` has them now (None when unreadable).
+pub fn settle_lift(case_dir: &Path, morph_end: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let query = ForceQuery {
+        function_object: Some("forces".into()),
+        ..ForceQuery::default()
+    };
+    let h = read_case(case_dir, &query).ok()?;
+    let fz = h.columns.iter().position(|c| c == "Fz")?;
+    let after = morph_end + 1e-9 * morph_end.max(1.0);
+    Some(
+        (0..h.time.len())
+            .filter(|&i| h.time[i] > after)
+            .map(|i| (h.time[i], h.row(i)[fz]))
+            .unzip(),
+    )
+}
+
 #[derive(Debug, Default)]
 struct State {
     last_check: Option<Instant>,
@@ -60,17 +78,7 @@ impl SettleWatch {
 
     /// The first settled time of the settle's lift as the force output has it now.
     pub fn check(&self) -> Option<f64> {
-        let query = ForceQuery {
-            function_object: Some("forces".into()),
-            ..ForceQuery::default()
-        };
-        let h = read_case(&self.case_dir, &query).ok()?;
-        let fz = h.columns.iter().position(|c| c == "Fz")?;
-        let after = self.morph_end + 1e-9 * self.morph_end.max(1.0);
-        let (times, lift): (Vec<f64>, Vec<f64>) = (0..h.time.len())
-            .filter(|&i| h.time[i] > after)
-            .map(|i| (h.time[i], h.row(i)[fz]))
-            .unzip();
+        let (times, lift) = settle_lift(&self.case_dir, self.morph_end)?;
         settled_at(&times, &lift, self.window, self.tolerance)
     }
 

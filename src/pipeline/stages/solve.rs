@@ -391,7 +391,30 @@ fn settle_outcome(
         cl_morph_end: stop.map(|s| s.cl_morph_end),
         cl_tolerance: stop.map(|s| s.tolerance),
         settled_at_s: None,
+        window_spread: match (stop, p.settle_until) {
+            (Some(stop), Some(until)) if met => window_spread_at(
+                case,
+                reached,
+                until.window_steps(p.delta_t),
+                stop.lift_morph_end,
+            ),
+            _ => None,
+        },
     })
+}
+
+/// The lift's spread over the last `window` steps up to `reached`, relative to |lift(T)|.
+fn window_spread_at(
+    case: &foamcase::Case,
+    reached: f64,
+    window: usize,
+    lift_t: f64,
+) -> Option<f64> {
+    let (times, lift) =
+        crate::cfd::foam::settle_watch::settle_lift(&case.layout.unsteady, case.params.morph_time)?;
+    let n = times.iter().take_while(|&&t| t <= reached + 1e-9).count();
+    let spread = crate::cfd::settle::window_spread(&lift[..n], window)?;
+    (lift_t != 0.0).then(|| spread / lift_t.abs())
 }
 
 fn stopper_name(s: SettleStopper) -> &'static str {
