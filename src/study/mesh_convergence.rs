@@ -57,6 +57,8 @@ struct Grid {
     h_m: f64,
     /// y+ on the wing at the end of the steady initialisation (OpenFOAM runs).
     y_plus: Option<PatchYPlus>,
+    /// The wing's faces over a plain surface at its level, minus 1 (OpenFOAM runs).
+    surface_excess: Option<f64>,
 }
 
 /// One quantity at one state on the three grids of a group, and its study.
@@ -84,6 +86,8 @@ pub struct ConvergenceRow {
     pub study: Result<GridStudy, GciError>,
     /// y+ on the wing of each grid (steady state), fine to coarse, when the run reported it.
     pub y_plus: [Option<PatchYPlus>; 3],
+    /// The wing's faces over a plain surface at each grid's level, minus 1, fine to coarse.
+    pub surface_excess: [Option<f64>; 3],
 }
 
 /// The rows of every group with at least three finished levels.
@@ -153,6 +157,7 @@ fn row(
         values,
         study: gci::three_grids(g(0), g(1), g(2), 3),
         y_plus: grids.each_ref().map(|g| g.y_plus.clone()),
+        surface_excess: grids.each_ref().map(|g| g.surface_excess),
     }
 }
 
@@ -220,7 +225,55 @@ fn grid(case: &CaseRun, index: usize) -> Option<Grid> {
         cells,
         h_m: (volume / cells).cbrt(),
         y_plus: wing_y_plus(case),
+        surface_excess: surface_excess(case),
     })
+}
+
+/// The wing's faces over those of a plain surface at its level, minus 1: the wing's two sides
+/// at semi-span S0 and mean chord c̄, 2·S0·c̄/h_s², with the surface cell h_s = cell_size/f/2^L.
+/// What is beyond comes from the leading- and trailing-edge refinement, so a level whose
+/// excess is far below the others' has lost it.
+fn surface_excess(case: &CaseRun) -> Option<f64> {
+    let cfd = case.pipeline.setup().cfd.as_ref()?;
+    let manifest = crate::engine::Manifest::load(case.pipeline.work()).ok()?;
+    let out: crate::pipeline::stages::MeshOutput =
+        serde_json::from_value(manifest.stages.get("mesh")?.outputs.clone()).ok()?;
+    let mesh = &cfd.case.mesh;
+    let h_s = mesh.cell_size / mesh.factor() / 2f64.powi(mesh.surface_level as i32);
+    let plain = 2.0 * cfd.case.geometry.span * cfd.inputs.mean_chord() / (h_s * h_s);
+    Some(out.wing_faces? as f64 / plain - 1.0)
+}
+
+/// A grid whose wing has less than half the largest excess of faces over a plain surface
+/// (fine to coarse; when that largest excess is at least 10 %): its edge refinement did not take hold, so the grids are not
+/// geometrically similar, which Celik's procedure assumes. The note, if any.
+fn dissimilar_surfaces(excess: &[Option<f64>; 3]) -> Option<String> {
+    let known: Vec<f64> = excess.iter().flatten().copied().collect();
+    let most = known.iter().copied().fold(f64::NAN, f64::max);
+    // Without edge refinement beyond the surface level (feature level ≤ surface level) every
+    // grid has about a plain surface, and there is nothing to compare.
+    if known.len() < 3 || most.is_nan() || most < 0.1 {
+        return None;
+    }
+    let (i, low) = excess
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| e.map(|e| (i, e)))
+        .find(|&(_, e)| e < 0.5 * most)?;
+    let others: Vec<String> = known
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| k != i)
+        .map(|(_, e)| format!("{:.0} %", 100.0 * e))
+        .collect();
+    Some(format!(
+        "grid {}'s wing has {:.0} % more faces than a plain surface at its level, the others {}: \
+         its edge refinement did not take hold, so the grids are not geometrically similar \
+         (the procedure assumes they are)",
+        i + 1,
+        100.0 * low,
+        others.join(" and ")
+    ))
 }
 
 /// y+ on the wing from the case's init stage (its outputs in the manifest).
@@ -311,13 +364,18 @@ fn deviations(r: &ConvergenceRow) -> [Option<f64>; 3] {
 }
 
 fn note(r: &ConvergenceRow) -> String {
-    match &r.study {
-        Err(e) => e.to_string(),
+    let study = match &r.study {
+        Err(e) => Some(e.to_string()),
         Ok(g) if !g.convergence.converges() => {
-            "the differences grow with refinement: no extrapolation".into()
+            Some("the differences grow with refinement: no extrapolation".into())
         }
-        Ok(_) => String::new(),
-    }
+        Ok(_) => None,
+    };
+    [study, dissimilar_surfaces(&r.surface_excess)]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// `mesh_convergence.csv`.
@@ -448,5 +506,32 @@ pub fn report_table(rows: &[ConvergenceRow]) -> Table {
         headers: headers.iter().map(|h| h.to_string()).collect(),
         rows: body,
         source: Some(FILE.into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dissimilar_surfaces;
+
+    #[test]
+    fn a_grid_without_its_edge_refinement_is_named() {
+        // The paper case's levels 4, 3, 2 (2026-12-22): 38 %, 40 % and 8 % more wing faces
+        // than a plain surface.
+        let note = dissimilar_surfaces(&[Some(0.38), Some(0.40), Some(0.08)]).unwrap();
+        assert!(
+            note.starts_with("grid 3's wing has 8 % more faces"),
+            "{note}"
+        );
+        assert!(note.contains("38 % and 40 %"), "{note}");
+        assert_eq!(
+            dissimilar_surfaces(&[Some(0.38), Some(0.40), Some(0.54)]),
+            None
+        );
+        assert_eq!(dissimilar_surfaces(&[Some(0.38), None, Some(0.08)]), None);
+        // The smoke mesh (no edge refinement beyond its surface level): 0.2 %.
+        assert_eq!(
+            dissimilar_surfaces(&[Some(0.002), Some(0.003), Some(0.0)]),
+            None
+        );
     }
 }

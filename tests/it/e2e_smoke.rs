@@ -1328,6 +1328,19 @@ fn settle_ends_when_the_lift_has_settled() {
             .unwrap();
     assert_eq!(summary["settle"], s);
     // The provenance names the wall's y+ at the end of the init, as the init recorded it.
+    // The mesh stage records the wing's faces as the mesh's boundary file has them.
+    let boundary =
+        std::fs::read_to_string(work.join("case/steady/constant/polyMesh/boundary")).unwrap();
+    let after_wing = &boundary[boundary.find("    wing\n").expect("a wing patch")..];
+    let n_faces: u64 = after_wing
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("nFaces"))
+        .and_then(|v| v.trim().trim_end_matches(';').parse().ok())
+        .unwrap();
+    assert_eq!(
+        manifest(&work)["stages"]["mesh"]["outputs"]["wing_faces"].as_u64(),
+        Some(n_faces)
+    );
     let wing = summary["provenance"]["y_plus"]
         .as_array()
         .and_then(|rows| rows.iter().find(|r| r["patch"] == "wing"))

@@ -38,6 +38,10 @@ pub struct MeshOutput {
     pub cells: Option<u64>,
     /// checkMesh's verdict (`Mesh OK`: a failed check fails the stage).
     pub check_mesh: Option<String>,
+    /// Faces of the wing patch (the mesh's `constant/polyMesh/boundary`): against a plain
+    /// surface at the refinement level, it shows whether the edge refinement took hold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wing_faces: Option<u64>,
 }
 
 /// The mesh dictionaries (templates in the fingerprint).
@@ -78,6 +82,7 @@ impl Stage for Mesh<'_> {
         let mut out = MeshOutput {
             cells: None,
             check_mesh: None,
+            wing_faces: None,
         };
         for cmd in case.commands(FoamStage::Mesh) {
             let finished = run_foam(&self.env, ctx, &cmd, None)?;
@@ -91,7 +96,16 @@ impl Stage for Mesh<'_> {
                 out.check_mesh = Some("Mesh OK".into());
             }
         }
-        let faces = case.layout.steady.join("constant/polyMesh/faces");
+        let mesh_dir = case.layout.steady.join("constant/polyMesh");
+        out.wing_faces = crate::cfd::foam::polymesh::read_boundary(&mesh_dir.join("boundary"))
+            .ok()
+            .and_then(|patches| {
+                patches
+                    .into_iter()
+                    .find(|p| p.name == foamcase::WING)
+                    .map(|p| p.n_faces as u64)
+            });
+        let faces = mesh_dir.join("faces");
         Ok(Outputs::of(&out)?.with_files([faces]))
     }
 }
