@@ -106,9 +106,8 @@ pub fn write_all(study: &StudyRun, statuses: &[CaseStatus]) -> Result<(), Combin
     let mut figures = super::figures::specs(study, &results_view(&results), &pairs_view(&pairs));
     for k in 0..study.paths.len() {
         if let Some(fig) = super::analytical::key_plot(study, &summaries, k) {
-            let stem = format!("key_vs_{}", study.paths[k].replace(['.', '[', ']'], "_"));
             figures.push(FigureSpec::new(
-                &stem,
+                &key_stem(&study.paths[k]),
                 &format!("Key numbers against {}", study.paths[k]),
                 "Lowest flutter and divergence speeds over each analytical case's morph states (first aerodynamic variant).",
                 fig,
@@ -490,7 +489,6 @@ pub(super) fn series(label: String, xy: impl IntoIterator<Item = (f64, Option<f6
     }
 }
 
-/// Render and write a figure, and its entry in the report.
 /// A figure of the study: what to draw and how the report names it.
 pub(super) struct FigureSpec {
     stem: String,
@@ -508,6 +506,12 @@ impl FigureSpec {
             plot,
         }
     }
+}
+
+/// The file stem of the key-number figure against a varied path: `key_vs_<path>`, with
+/// `.`, `[` and `]` as `_`.
+pub(super) fn key_stem(path: &str) -> String {
+    format!("key_vs_{}", path.replace(['.', '[', ']'], "_"))
 }
 
 /// Render every figure (on the machine's cores) and write it as `<stem>.svg` and `.png`;

@@ -7,7 +7,7 @@ use serde_json::Value;
 use crate::report::figures::{Series, XyPlot};
 use crate::results::FlutterTimeRow;
 
-use super::combine::{CaseView, FigureSpec, PairView, key_numbers, series};
+use super::combine::{CaseView, FigureSpec, PairView, key_numbers, key_stem, series};
 use super::run::StudyRun;
 
 /// Every figure, in report order (rendered by [`super::combine::render_all`]).
@@ -58,9 +58,8 @@ pub(super) fn specs(
     ));
     for (k, path) in study.paths.iter().enumerate() {
         if let Some(fig) = key_plot(study, cases, k) {
-            let stem = format!("key_vs_{}", path.replace(['.', '[', ']'], "_"));
             out.push(FigureSpec::new(
-                &stem,
+                &key_stem(path),
                 &format!("Key numbers against {path}"),
                 "Lowest flutter speed during the morph and settled flutter speed (first aerodynamic variant, CFD slope).",
                 fig,

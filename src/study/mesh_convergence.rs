@@ -219,13 +219,14 @@ fn grid(case: &CaseRun, index: usize) -> Option<Grid> {
     })?;
     let d = crate::cfd::foam::case::domain(&cfd.case).ok()?;
     let volume: f64 = (0..3).map(|k| d.hi[k] - d.lo[k]).product();
+    let manifest = crate::engine::Manifest::load(case.pipeline.work()).ok();
     Some(Grid {
         case: index,
         refinement,
         cells,
         h_m: (volume / cells).cbrt(),
-        y_plus: wing_y_plus(case),
-        surface_excess: surface_excess(case),
+        y_plus: manifest.as_ref().and_then(wing_y_plus),
+        surface_excess: manifest.as_ref().and_then(|m| surface_excess(case, m)),
     })
 }
 
@@ -233,9 +234,8 @@ fn grid(case: &CaseRun, index: usize) -> Option<Grid> {
 /// at semi-span S0 and mean chord c̄, 2·S0·c̄/h_s², with the surface cell h_s = cell_size/f/2^L.
 /// What is beyond comes from the leading- and trailing-edge refinement, so a level whose
 /// excess is far below the others' has lost it.
-fn surface_excess(case: &CaseRun) -> Option<f64> {
+fn surface_excess(case: &CaseRun, manifest: &crate::engine::Manifest) -> Option<f64> {
     let cfd = case.pipeline.setup().cfd.as_ref()?;
-    let manifest = crate::engine::Manifest::load(case.pipeline.work()).ok()?;
     let out: crate::pipeline::stages::MeshOutput =
         serde_json::from_value(manifest.stages.get("mesh")?.outputs.clone()).ok()?;
     let mesh = &cfd.case.mesh;
@@ -245,8 +245,9 @@ fn surface_excess(case: &CaseRun) -> Option<f64> {
 }
 
 /// A grid whose wing has less than half the largest excess of faces over a plain surface
-/// (fine to coarse; when that largest excess is at least 10 %): its edge refinement did not take hold, so the grids are not
-/// geometrically similar, which Celik's procedure assumes. The note, if any.
+/// (fine to coarse; when that largest excess is at least 10 %): its edge refinement did not
+/// take hold, so the grids are not geometrically similar, which Celik's procedure assumes.
+/// The note, if any.
 fn dissimilar_surfaces(excess: &[Option<f64>; 3]) -> Option<String> {
     let known: Vec<f64> = excess.iter().flatten().copied().collect();
     let most = known.iter().copied().fold(f64::NAN, f64::max);
@@ -277,8 +278,7 @@ fn dissimilar_surfaces(excess: &[Option<f64>; 3]) -> Option<String> {
 }
 
 /// y+ on the wing from the case's init stage (its outputs in the manifest).
-fn wing_y_plus(case: &CaseRun) -> Option<PatchYPlus> {
-    let manifest = crate::engine::Manifest::load(case.pipeline.work()).ok()?;
+fn wing_y_plus(manifest: &crate::engine::Manifest) -> Option<PatchYPlus> {
     let init = manifest.stages.get("init")?;
     let out: crate::pipeline::stages::SolveOutput =
         serde_json::from_value(init.outputs.clone()).ok()?;

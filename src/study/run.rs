@@ -623,24 +623,22 @@ fn cost<'a>(p: &Pipeline, stages: impl Iterator<Item = &'a str>) -> f64 {
     let cfd = setup.cfd.as_ref();
     let cells = cfd.and_then(estimate::cell_count).unwrap_or(0.0);
     let np = np(p) as f64;
-    let steps = |seconds: f64| match cfd.map(|c| c.run) {
-        Some(crate::spec::CfdRun::Full) => cfd.map_or(0.0, |c| seconds / c.inputs.solver.time_step),
-        _ => 0.0,
-    };
-    let (duration, settle, iterations) = cfd.map_or((0.0, 0.0, 0.0), |c| {
-        let m = &c.inputs.morph;
+    // Iterations of the init, time steps of the morph and of the settle (none when steady).
+    let (iterations, morph_steps, settle_steps) = cfd.map_or((0.0, 0.0, 0.0), |c| {
+        let (m, dt) = (&c.inputs.morph, c.inputs.solver.time_step);
+        let unsteady = f64::from(u8::from(c.run == crate::spec::CfdRun::Full));
         (
-            m.duration,
-            m.settle,
             f64::from(c.inputs.solver.init_iterations),
+            unsteady * m.duration / dt,
+            unsteady * m.settle / dt,
         )
     });
     stages
         .map(|stage| match stage {
             "mesh" => cells * SECONDS_PER_MESH_CELL,
             "init" => cells * iterations * SECONDS_PER_CELL_ITERATION / np,
-            "morph" => cells * steps(duration) * SECONDS_PER_CELL_STEP / np,
-            "settle" => cells * steps(settle) * SECONDS_PER_CELL_STEP / np,
+            "morph" => cells * morph_steps * SECONDS_PER_CELL_STEP / np,
+            "settle" => cells * settle_steps * SECONDS_PER_CELL_STEP / np,
             "flutter" => points * SECONDS_PER_PK_POINT,
             _ => 0.0,
         })

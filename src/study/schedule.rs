@@ -27,8 +27,8 @@ pub struct Task {
     pub cores: usize,
     /// Whether it counts towards the study's total (cases do, shared stores not).
     pub counted: bool,
-    /// Its estimated work, in any unit common to the study's tasks (CFD cell-steps, p-k
-    /// point evaluations): among the tasks that may start, the largest starts first.
+    /// Its estimated wall time, s: among the tasks that may start, the one with the most
+    /// estimated work ahead of it (its own and its dependents') starts first.
     pub cost: f64,
 }
 

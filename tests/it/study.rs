@@ -439,12 +439,9 @@ fn sigkill_mid_study_then_resume_recomputes_no_finished_case() {
 
 #[test]
 fn smoke_study_meshes_and_initialises_once_with_openfoam() {
-    if !crate::util::have_openfoam() {
+    let Some((_d, work)) = run_shipped_with_openfoam("study_smoke") else {
         return;
-    }
-    let d = scratch("study_smoke");
-    let work = d.path().join("w");
-    run_ok(&shipped("study_smoke"), &work, &[]);
+    };
     let stores: Vec<PathBuf> = std::fs::read_dir(work.join("shared"))
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -476,6 +473,18 @@ fn smoke_study_meshes_and_initialises_once_with_openfoam() {
     let (h, rows) = csv(&work.join("results/cases.csv"));
     let status = col(&h, "status");
     assert!(rows.iter().all(|r| r[status] == "done"), "{rows:?}");
+}
+
+/// With OpenFOAM installed: the shipped study `name` run in a scratch directory (kept while
+/// the returned guard lives) and its work directory; None without OpenFOAM.
+fn run_shipped_with_openfoam(name: &str) -> Option<(tempfile::TempDir, PathBuf)> {
+    if !crate::util::have_openfoam() {
+        return None;
+    }
+    let d = scratch(name);
+    let work = d.path().join("w");
+    run_ok(&shipped(name), &work, &[]);
+    Some((d, work))
 }
 
 /// A column of a CSV as numbers.
@@ -563,16 +572,13 @@ fn smoke_study_over_the_profiles_with_openfoam() {
 /// ΔC_L/Δα of two real CFD runs against each angle's own C_L/α. The NACA 0012 is symmetric,
 /// C_L(−α) = −C_L(α), so the two are equal but for the CFD's own noise; that noise is
 /// measured here independently as the median change of C_L between successive evaluation
-/// times of one case (the unsteady scatter of the lift on this mesh, about 1 %), and the pair
+/// times of one case (the unsteady scatter of the lift on this mesh, about 0.5 %), and the pair
 /// must agree with both angles' slopes within it at every time.
 #[test]
 fn smoke_alpha_study_pairs_two_real_cfd_runs() {
-    if !crate::util::have_openfoam() {
+    let Some((_d, work)) = run_shipped_with_openfoam("study_smoke_alpha") else {
         return;
-    }
-    let d = scratch("study_smoke_alpha");
-    let work = d.path().join("w");
-    run_ok(&shipped("study_smoke_alpha"), &work, &[]);
+    };
     assert_eq!(std::fs::read_dir(work.join("shared")).unwrap().count(), 2);
     let (h, rows) = csv(&work.join("results/alpha_pairs.csv"));
     assert!(rows.len() > 10, "{rows:?}");
